@@ -1,0 +1,51 @@
+"""The ``graspq`` command: one module per subcommand group, thin over the library.
+
+Each module in :data:`COMMAND_MODULES` has ``register(subparsers)``, which adds its parser(s) and
+sets ``func`` (called with the parsed namespace, returning an exit status).
+"""
+
+import argparse
+import importlib
+import sys
+
+from graspq_core import __version__
+from graspq_core.errors import GraspqError
+
+COMMAND_MODULES = (
+    'graspq_core.cli.run',
+    'graspq_core.cli.bench',
+)
+
+
+def build_parser():
+    """Build the argument parser with every subcommand registered."""
+    parser = argparse.ArgumentParser(
+        prog='graspq',
+        description='graspq: which grasps will hold. Candidates, quality metrics, simulated '
+                    'execution, success prediction and hand evaluation.')
+    parser.add_argument('--version', action='version', version=f'graspq {__version__}')
+    subparsers = parser.add_subparsers(dest='command', metavar='COMMAND')
+    for name in COMMAND_MODULES:
+        importlib.import_module(name).register(subparsers)
+    return parser
+
+
+def main(argv=None):
+    """Entry point of the ``graspq`` console script; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, 'func', None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except GraspqError as exc:
+        print(f'graspq {args.command}: error: {exc}', file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f'graspq {args.command}: interrupted', file=sys.stderr)
+        return 130
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,90 @@
+"""Plain data types shared across graspq_core.
+
+Units are SI (metres, radians, kilograms, newtons). Every pose names its frame. Quaternions are
+``(x, y, z, w)``, the order of ROS messages and of ``scipy.spatial.transform.Rotation``.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class Pose:
+    """A rigid transform: ``frame_id`` <- body.
+
+    position : (3,) float, metres, in ``frame_id``
+    quaternion : (4,) float, (x, y, z, w), unit
+    """
+
+    position: np.ndarray
+    quaternion: np.ndarray
+    frame_id: str = 'world'
+
+    @classmethod
+    def identity(cls, frame_id='world'):
+        return cls(np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]), frame_id)
+
+    def matrix(self):
+        """(4, 4) float homogeneous transform."""
+        from scipy.spatial.transform import Rotation
+        m = np.eye(4)
+        m[:3, :3] = Rotation.from_quat(self.quaternion).as_matrix()
+        m[:3, 3] = self.position
+        return m
+
+    @classmethod
+    def from_matrix(cls, matrix, frame_id='world'):
+        from scipy.spatial.transform import Rotation
+        matrix = np.asarray(matrix, dtype=float)
+        return cls(matrix[:3, 3].copy(), Rotation.from_matrix(matrix[:3, :3]).as_quat(), frame_id)
+
+
+@dataclass
+class Contact:
+    """One point contact between a hand link and the object.
+
+    point : (3,) float, metres
+    normal : (3,) float, unit, pointing **into** the object
+    link : name of the hand link that touches
+    joints : indices (into the hand's joint list) of the joints whose motion moves this contact
+    """
+
+    point: np.ndarray
+    normal: np.ndarray
+    link: str = ''
+    joints: tuple = ()
+    force: float = 0.0
+
+
+@dataclass
+class Joint:
+    """One hand joint as the metrics see it, in the same frame as the contacts.
+
+    origin : (3,) float, metres, a point on the joint axis
+    axis : (3,) float, unit
+    position, lower, upper : float, radians (revolute) or metres (prismatic)
+    """
+
+    name: str
+    type: str
+    origin: np.ndarray
+    axis: np.ndarray
+    position: float
+    lower: float
+    upper: float
+
+
+@dataclass
+class Grasp:
+    """The result of closing a hand on an object: contacts and the hand configuration.
+
+    hand_pose : pose of the hand's palm frame in the object (or world) frame
+    joint_names / joint_positions : the hand's actuated joints after closing, radians
+    """
+
+    contacts: list = field(default_factory=list)
+    joints: list = field(default_factory=list)
+    hand_pose: Pose = None
+    joint_names: tuple = ()
+    joint_positions: np.ndarray = None

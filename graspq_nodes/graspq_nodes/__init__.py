@@ -1,0 +1,1 @@
+"""graspq_nodes: thin rclpy nodes over graspq_core (conversions in ``conversions``)."""
