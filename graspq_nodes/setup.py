@@ -24,6 +24,12 @@ setup(
     entry_points={
         'console_scripts': [
             'object_tracker = graspq_nodes.object_tracker:main',
+            'candidate_generator = graspq_nodes.candidate_generator:main',
+            'metric_evaluator = graspq_nodes.metric_evaluator:main',
+            'success_predictor = graspq_nodes.success_predictor:main',
+            'grasp_ranker = graspq_nodes.grasp_ranker:main',
+            'grasp_executor = graspq_nodes.grasp_executor:main',
+            'bag_replayer = graspq_nodes.bag_replayer:main',
         ],
     },
 )

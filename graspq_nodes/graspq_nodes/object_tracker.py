@@ -4,21 +4,19 @@ It adds tracking noise to the ground-truth pose of the simulated scene: the pose
 ``ground_truth_topic`` (published by the executor's simulation) or, until one arrives, the static
 pose given by parameters. In a real stack, remap an external tracker to /graspq/object_pose instead.
 
-QoS: reliable, volatile, keep last 5; compatible with reliable and best-effort subscribers.
+QoS: reliable, volatile, keep last 5: compatible with reliable and best-effort subscribers.
 """
 
-import numpy as np
-import rclpy
-from rclpy.executors import ExternalShutdownException
-from rclpy.node import Node
-from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.qos import QoSProfile, ReliabilityPolicy, DurabilityPolicy, HistoryPolicy
 from geometry_msgs.msg import PoseStamped
+import numpy as np
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from graspq_core.errors import InputError
-from graspq_core.tracking import TrackingNoise, noisy_pose
+from graspq_core.tracking import noisy_pose, TrackingNoise
 from graspq_core.types import Pose
 from graspq_nodes.conversions import pose_from_msg, pose_to_msg
+from graspq_nodes.spin import declare, run
 
 POSE_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
                       history=HistoryPolicy.KEEP_LAST, depth=5)
@@ -29,31 +27,28 @@ class ObjectTracker(Node):
 
     def __init__(self):
         super().__init__('object_tracker')
-        d = self.declare_parameter
-        d('rate_hz', 10.0, ParameterDescriptor(description='publishing rate, Hz (> 0)'))
-        d('frame_id', 'world', ParameterDescriptor(description='frame of the published pose'))
-        d('object_id', 'bottle', ParameterDescriptor(description='object being tracked'))
-        d('position', [0.6, 0.0, 0.0], ParameterDescriptor(
-            description='static ground-truth position (x, y, z), m, until ground truth arrives'))
-        d('orientation', [0.0, 0.0, 0.0, 1.0], ParameterDescriptor(
-            description='static ground-truth quaternion (x, y, z, w)'))
-        d('position_noise', 0.003, ParameterDescriptor(description='tracking noise, m per axis'))
-        d('orientation_noise', 0.02, ParameterDescriptor(description='tracking noise, rad per axis'))
-        d('seed', 0, ParameterDescriptor(description='seed of the noise generator'))
-        d('ground_truth_topic', '/graspq/sim/object_pose_true', ParameterDescriptor(
-            description='ground-truth pose from the simulation ("" = static pose only)'))
-
-        rate = self.get_parameter('rate_hz').value
+        rate = declare(self, 'rate_hz', 10.0, 'publishing rate, Hz (> 0)')
+        frame = declare(self, 'frame_id', 'world', 'frame of the published pose (world or base_link)')
+        declare(self, 'object_id', 'bottle', 'object being tracked (informative)')
+        position = declare(self, 'position', [0.6, 0.0, 0.0],
+                           'static ground-truth position (x, y, z), m, until ground truth arrives')
+        orientation = declare(self, 'orientation', [0.0, 0.0, 0.0, 1.0],
+                              'static ground-truth quaternion (x, y, z, w)')
+        self._noise = TrackingNoise(
+            declare(self, 'position_noise', 0.003, 'tracking noise, m per axis'),
+            declare(self, 'orientation_noise', 0.02, 'tracking noise, rad per axis')).validate()
+        self._rng = np.random.default_rng(declare(self, 'seed', 0, 'seed of the noise generator'))
+        truth_topic = declare(self, 'ground_truth_topic', '/graspq/sim/object_pose_true',
+                              'ground-truth pose from the simulation ("" = static pose only)')
         if not rate > 0:
             raise InputError(f'rate_hz must be > 0, got {rate}')
-        self._noise = TrackingNoise(self.get_parameter('position_noise').value,
-                                    self.get_parameter('orientation_noise').value).validate()
-        self._rng = np.random.default_rng(self.get_parameter('seed').value)
-        self._truth = Pose(np.array(self.get_parameter('position').value, float),
-                           np.array(self.get_parameter('orientation').value, float),
-                           self.get_parameter('frame_id').value)
+        if len(position) != 3 or len(orientation) != 4:
+            raise InputError('position needs 3 values and orientation 4 (x, y, z, w)')
+        q = np.array(orientation, float)
+        if not np.isclose(np.linalg.norm(q), 1.0, atol=1e-3):
+            raise InputError('orientation is not a unit quaternion')
+        self._truth = Pose(np.array(position, float), q, frame)
         self._publisher = self.create_publisher(PoseStamped, '/graspq/object_pose', POSE_QOS)
-        truth_topic = self.get_parameter('ground_truth_topic').value
         if truth_topic:
             self.create_subscription(PoseStamped, truth_topic, self._on_truth, POSE_QOS)
         self.create_timer(1.0 / rate, self._publish)
@@ -70,17 +65,7 @@ class ObjectTracker(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = ObjectTracker()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    return run(ObjectTracker, args)
 
 
 if __name__ == '__main__':

@@ -33,6 +33,14 @@ class Pose:
         m[:3, 3] = self.position
         return m
 
+    def compose(self, child):
+        """The pose ``child`` (given in this pose's body frame) expressed in ``self.frame_id``."""
+        return Pose.from_matrix(self.matrix() @ child.matrix(), self.frame_id)
+
+    def inverse(self, frame_id):
+        """The inverse transform, named as being in ``frame_id`` (this pose's body frame)."""
+        return Pose.from_matrix(np.linalg.inv(self.matrix()), frame_id)
+
     @classmethod
     def from_matrix(cls, matrix, frame_id='world'):
         from scipy.spatial.transform import Rotation
@@ -88,3 +96,56 @@ class Grasp:
     hand_pose: Pose = None
     joint_names: tuple = ()
     joint_positions: np.ndarray = None
+
+
+# Protocol steps (thesis 5.5.2), the same numbers as graspq_msgs/ProtocolStep.
+PROTOCOL_STEPS = ('NONE', 'INITIAL_POSE', 'ESTIMATE_POSE', 'CHECK_FEASIBLE', 'APPROACH', 'CLOSE',
+                  'LIFT', 'HOLD', 'PLACE', 'OPEN', 'RETURN')
+# Scores of a try, as graspq_msgs/GraspOutcome; UNKNOWN = Not valid.
+SCORES = ('UNKNOWN', 'SUCCESS', 'FAIL')
+# Cluster / group labels, as graspq_msgs/GraspClass.
+GRASP_CLASSES = ('UNLABELED', 'ROBUST', 'FRAGILE', 'FUTILE')
+
+
+@dataclass
+class ExperimentalGrasp:
+    """One executed try of a candidate (thesis 5.5.1), the core twin of graspq_msgs/ExperimentalGrasp.
+
+    gravity : (3,) float, unit gravity direction in the object frame
+    object_mass : kg; object_volume : m^3; lift_height : m; hold_time : s
+    estimated_object_pose / true_object_pose / hand_pose : Pose in the world frame
+    joint_names / joint_positions : hand joints at closure, radians or metres
+    contacts : list[Contact] at closure, in the object frame
+    metrics : dict metric name -> raw value (NaN undefined); metrics_normalized likewise
+    score : one of SCORES; last_step : one of PROTOCOL_STEPS; reason : reason code
+    stamp : float, seconds (simulation time of the try's end)
+    """
+
+    try_id: str
+    candidate_id: str
+    cluster_id: str
+    group_id: str
+    try_index: int
+    object_id: str
+    variant: str
+    hand: str
+    object_mass: float
+    object_volume: float
+    orientation_id: int
+    gravity: np.ndarray
+    estimated_object_pose: Pose
+    true_object_pose: Pose
+    hand_pose: Pose
+    joint_names: tuple = ()
+    joint_positions: np.ndarray = None
+    contacts: list = field(default_factory=list)
+    metrics: dict = field(default_factory=dict)
+    metrics_normalized: dict = field(default_factory=dict)
+    normalization_id: str = ''
+    force_closure: bool = False
+    score: str = 'UNKNOWN'
+    reason: str = ''
+    last_step: str = 'NONE'
+    lift_height: float = 0.0
+    hold_time: float = 0.0
+    stamp: float = 0.0

@@ -14,6 +14,14 @@ from graspq_core.errors import GraspqError
 COMMAND_MODULES = (
     'graspq_core.cli.run',
     'graspq_core.cli.bench',
+    'graspq_core.cli.learning',
+    'graspq_core.cli.metrics',
+    'graspq_core.cli.analyze',
+    'graspq_core.cli.objects',
+    'graspq_core.cli.hands',
+    'graspq_core.cli.generate',
+    'graspq_core.cli.bag',
+    'graspq_core.cli.execute',
 )
 
 

@@ -7,7 +7,13 @@ namespace and returns an exit status. Modules are imported only when their bench
 import importlib
 
 BENCHES = {
-    # 'metrics': 'graspq_core.metrics.bench:run',
+    'learning': 'graspq_core.learning.bench:run',
+    'analysis': 'graspq_core.analysis.bench:run',
+    'candidates': 'graspq_core.candidates:bench',
+    'metrics': 'graspq_core.metrics.bench:run',
+    'bags': 'graspq_core.bags.bench:run',
+    'closure': 'graspq_core.closure_bench:run',
+    'execute': 'graspq_core.execution.bench:run',
 }
 
 

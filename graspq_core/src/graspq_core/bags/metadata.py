@@ -1,0 +1,114 @@
+"""``metadata.yaml`` of a rosbag2 Jazzy bag: topics, QoS profiles, composition and atomic writes.
+
+The writer composes the metadata itself (rather than letting each ``rosbags`` writer write one)
+because a graspq bag is several MCAP files listed in one ``metadata.yaml``; see docs/bags.md.
+"""
+
+import os
+from pathlib import Path
+
+import yaml
+
+from graspq_core.errors import InputError
+
+VERSION = 9
+ROS_DISTRO = 'jazzy'
+# rmw's "infinite" duration as rosbag2 records it
+_INFINITE = {'sec': 9223372036, 'nsec': 854775807}
+
+
+def qos_profile(depth=10, durability='volatile', reliability='reliable'):
+    """One offered QoS profile in the rosbag2 v9 form (string enums)."""
+    return {'history': 'keep_last', 'depth': int(depth), 'reliability': reliability,
+            'durability': durability, 'deadline': dict(_INFINITE), 'lifespan': dict(_INFINITE),
+            'liveliness': 'automatic', 'liveliness_lease_duration': dict(_INFINITE),
+            'avoid_ros_namespace_conventions': False}
+
+
+def rosbags_qos(profile):
+    """The ``rosbags.interfaces.Qos`` of a :func:`qos_profile` dict."""
+    from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness,
+                                    QosReliability, QosTime)
+
+    def t(d):
+        return QosTime(d['sec'], d['nsec'])
+
+    return Qos(QosHistory[profile['history'].upper()], profile['depth'],
+               QosReliability[profile['reliability'].upper()],
+               QosDurability[profile['durability'].upper()], t(profile['deadline']),
+               t(profile['lifespan']), QosLiveliness[profile['liveliness'].upper()],
+               t(profile['liveliness_lease_duration']), profile['avoid_ros_namespace_conventions'])
+
+
+def compose(files, topics, topic_counts, custom_data=None):
+    """The ``metadata.yaml`` document of a bag.
+
+    Parameters
+    ----------
+    files : list of dict with ``path`` (file name), ``start`` (ns), ``duration`` (ns), ``count``
+    topics : list of dict with ``name``, ``type``, ``qos`` (profile dict), ``hash`` (RIHS01)
+    topic_counts : dict topic name -> message count
+    custom_data : dict str -> str or None
+
+    Returns
+    -------
+    document : dict with the single key ``rosbag2_bagfile_information``
+    """
+    starts = [f['start'] for f in files if f['count']]
+    ends = [f['start'] + f['duration'] for f in files if f['count']]
+    start = min(starts) if starts else 0
+    return {'rosbag2_bagfile_information': {
+        'version': VERSION,
+        'storage_identifier': 'mcap',
+        'duration': {'nanoseconds': (max(ends) - start) if ends else 0},
+        'starting_time': {'nanoseconds_since_epoch': start},
+        'message_count': sum(f['count'] for f in files),
+        'topics_with_message_count': [
+            {'topic_metadata': {'name': t['name'], 'type': t['type'],
+                                'serialization_format': 'cdr',
+                                'offered_qos_profiles': [t['qos']],
+                                'type_description_hash': t['hash']},
+             'message_count': int(topic_counts.get(t['name'], 0))}
+            for t in topics],
+        'compression_format': '',
+        'compression_mode': '',
+        'relative_file_paths': [f['path'] for f in files],
+        'files': [{'path': f['path'], 'starting_time': {'nanoseconds_since_epoch': f['start']},
+                   'duration': {'nanoseconds': f['duration']}, 'message_count': f['count']}
+                  for f in files],
+        'custom_data': dict(custom_data) if custom_data else None,
+        'ros_distro': ROS_DISTRO,
+    }}
+
+
+def dump_yaml(document):
+    """YAML text of a document (libyaml's dumper when available: metadata is rewritten per try)."""
+    dumper = getattr(yaml, 'CSafeDumper', yaml.SafeDumper)
+    return yaml.dump(document, Dumper=dumper, sort_keys=False, default_flow_style=False)
+
+
+def write_metadata(bag_dir, document):
+    """Write ``metadata.yaml`` atomically (temporary file, fsync, rename)."""
+    path = Path(bag_dir) / 'metadata.yaml'
+    tmp = path.with_name('.metadata.yaml.tmp')
+    with open(tmp, 'w', encoding='utf-8') as f:
+        f.write(dump_yaml(document))
+        f.flush()
+        os.fsync(f.fileno())
+    # the rename is the commit point: a reader sees the old or the new file list, never half
+    os.replace(tmp, path)
+
+
+def read_metadata(bag_dir):
+    """The ``rosbag2_bagfile_information`` dict of a bag folder."""
+    path = Path(bag_dir) / 'metadata.yaml'
+    if not path.is_file():
+        raise InputError(f'{bag_dir}: not a rosbag2 bag (no metadata.yaml)')
+    try:
+        with open(path, encoding='utf-8') as f:
+            info = yaml.safe_load(f)['rosbag2_bagfile_information']
+    except (yaml.YAMLError, KeyError, TypeError):
+        info = None
+    if not isinstance(info, dict):
+        raise InputError(f'{path}: not a rosbag2 metadata file')
+    return info

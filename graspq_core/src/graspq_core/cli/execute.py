@@ -1,0 +1,76 @@
+"""``graspq execute``: run the ten-step lift protocol on selected candidates (issue 5)."""
+
+import json
+import sys
+
+from graspq_core.errors import InputError
+
+
+def _execute(args):
+    from graspq_core.execution.campaign import CampaignSpec, run_campaign
+    from graspq_core.execution.clusters import StopRule
+    if args.top is not None and args.top < 1:
+        raise InputError(f'--top must be at least 1, got {args.top}')
+    spec = {'name': args.object}
+    for key in ('mass', 'density'):
+        if getattr(args, key) is not None:
+            spec[key] = getattr(args, key)
+    variants = tuple(v.strip() for v in args.weights.split(',') if v.strip())
+    for v in variants:
+        if v not in ('light', 'heavy'):
+            raise InputError(f'--weights takes light and/or heavy, got {v!r}')
+    overrides = json.loads(args.set) if args.set else None
+    if overrides is not None and not isinstance(overrides, dict):
+        raise InputError('--set takes a JSON object, e.g. {"friction": {"hand_object": 0.8}}')
+    campaign = CampaignSpec(object_spec=spec, hand=args.hand, top=args.top or 5,
+                            candidates_path=args.candidates, generate=args.generate,
+                            selection=args.select, orientations=args.orientations,
+                            variants=variants, rule=StopRule.parse(args.tries), seed=args.seed,
+                            bag=args.bag, out_dir=args.out, jobs=args.jobs,
+                            config_path=args.config, config=overrides,
+                            record_stream=not args.no_stream)
+    summary = run_campaign(campaign, progress=not args.json or sys.stderr.isatty())
+    if args.json:
+        print(json.dumps(summary, default=float))
+    else:
+        s = summary['scores']
+        print(f'{summary["tries"]} tries on {summary["candidates"]} candidates '
+              f'({summary["clusters"]} clusters, {summary["clusters_skipped"]} already done): '
+              f'{s["SUCCESS"]} success, {s["FAIL"]} fail, {s["UNKNOWN"]} not valid '
+              f'({100 * summary["not_valid_share"]:.0f} %); clusters {summary["cluster_labels"]}; '
+              f'{summary["elapsed_s"]:.1f} s, {summary["sim_per_wall"]:.1f} simulated s per s')
+        print(f'table: {summary["table"]}' + (f'  bag: {summary["bag"]}' if summary['bag'] else ''))
+    return 0
+
+
+def register(subparsers):
+    p = subparsers.add_parser(
+        'execute', help='execute candidates with the ten-step lift protocol in simulation',
+        description='Pick candidates (generated, or from a candidates.csv), run 3-5 tries per '
+                    'candidate, orientation and weight with the thesis protocol, and write the '
+                    'tries to tries.csv and a rosbag2 bag.')
+    p.add_argument('--object', required=True, help='built-in object id or mesh path')
+    p.add_argument('--hand', required=True, help='hand name or folder')
+    p.add_argument('--mass', type=float, help='kg, for a user mesh (no variants then)')
+    p.add_argument('--density', type=float, help='kg/m^3, for a user mesh')
+    p.add_argument('--top', type=int, help='candidates to execute (default 5)')
+    p.add_argument('--candidates', metavar='TABLE',
+                   help='a candidates.csv (graspq generate) to pick from, instead of generating')
+    p.add_argument('--generate', type=int, default=200,
+                   help='candidates to generate when no table is given (default 200)')
+    p.add_argument('--select', choices=('random', 'best', 'stratified'), default='best',
+                   help='how candidates are picked (default best)')
+    p.add_argument('--orientations', type=int, default=1,
+                   help='most probable stable poses (gravity vectors) to try (default 1)')
+    p.add_argument('--weights', default='light', help='object variants, e.g. light,heavy')
+    p.add_argument('--tries', default='3-5', help='valid tries per cluster, MIN-MAX (default 3-5)')
+    p.add_argument('--seed', type=int, default=0)
+    p.add_argument('--bag', help='bag folder (created, or appended to when resuming)')
+    p.add_argument('--out', help='folder of tries.csv (default: the bag\'s parent)')
+    p.add_argument('--config', help='YAML file overriding execution/config.yaml')
+    p.add_argument('--set', help='JSON overrides of the execution settings')
+    p.add_argument('--no-stream', action='store_true',
+                   help='do not record pose / joint time series in the bag')
+    p.add_argument('--jobs', type=int, default=None, help='worker processes (default: all cores)')
+    p.add_argument('--json', action='store_true', help='print a JSON summary')
+    p.set_defaults(func=_execute)

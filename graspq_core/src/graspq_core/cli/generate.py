@@ -1,0 +1,90 @@
+"""``graspq generate`` (candidates, closures and metrics into a table) and ``graspq render``."""
+
+import json
+import os
+
+from graspq_core.errors import InputError
+
+
+def _object_spec(args):
+    spec = {'name': args.object}
+    for key in ('variant', 'mass', 'density'):
+        if getattr(args, key, None) is not None:
+            spec[key] = getattr(args, key)
+    return spec
+
+
+def _params(args):
+    from graspq_core.candidates import CandidateParams
+    return CandidateParams(max_candidates=args.max, method=args.method)
+
+
+def _generate(args):
+    from graspq_core.generate import generate_table
+    if args.max is not None and args.max < 1:
+        raise InputError(f'--max must be at least 1, got {args.max}')
+    if args.jobs is not None and args.jobs < 1:
+        raise InputError(f'--jobs must be at least 1, got {args.jobs}')
+    out = args.out or os.path.join('graspq_out', f'{args.object}_{args.hand}'.replace(os.sep, '_'))
+    summary = generate_table(_object_spec(args), args.hand, out, seed=args.seed, jobs=args.jobs,
+                             params=_params(args))
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print(f'{summary["path"]}: {summary["generated"]} candidates ({summary["skipped"]} already '
+              f'there), {summary["in_collision"]} in collision, {summary["with_contact"]} with '
+              f'contact, {summary["no_contact"]} without, {summary["force_closure"]} in force '
+              f'closure; {summary["elapsed_s"]:.1f} s')
+    return 0
+
+
+def _render(args):
+    from graspq_core.candidates import generate_candidates
+    from graspq_core.closure import close_candidate
+    from graspq_core.hands import load_hand
+    from graspq_core.objects import load_object
+    from graspq_core.render import render_grasp
+    obj = load_object(**_object_spec(args))
+    hand = load_hand(args.hand)
+    cands = {c.id: c for c in generate_candidates(obj, hand, _params(args), seed=args.seed)}
+    if args.candidate not in cands:
+        raise InputError(f'no candidate {args.candidate!r} for {obj.id} x {hand.name} with seed '
+                         f'{args.seed} and --max {args.max} (see the table of graspq generate)')
+    result = close_candidate(obj, hand, cands[args.candidate])
+    render_grasp(result, obj, args.out, size=(args.width, args.height), yaw=args.yaw,
+                 pitch=args.pitch)
+    info = {'out': args.out, 'candidate_id': args.candidate, 'status': result.status,
+            'n_contacts': len(result.grasp.contacts) if result.grasp else 0}
+    print(json.dumps(info) if args.json else
+          f'{args.out}: {args.candidate} {result.status}, {info["n_contacts"]} contacts')
+    return 0
+
+
+def _common(p):
+    p.add_argument('--object', required=True, help='built-in object id or mesh path')
+    p.add_argument('--hand', required=True, help='hand name (graspq hands list) or folder')
+    p.add_argument('--variant', choices=('light', 'heavy'), default=None)
+    p.add_argument('--mass', type=float, default=None, help='object mass, kg (user meshes)')
+    p.add_argument('--density', type=float, default=None, help='object density, kg/m^3')
+    p.add_argument('--max', type=int, default=1000, help='candidate cap (default 1000)')
+    p.add_argument('--seed', type=int, default=0)
+    p.add_argument('--method', choices=('rays', 'random'), default='rays')
+    p.add_argument('--json', action='store_true', help='print one JSON summary on stdout')
+
+
+def register(subparsers):
+    p = subparsers.add_parser('generate', help='candidates, closures and metrics into a table')
+    _common(p)
+    p.add_argument('--out', default=None, help='output folder (candidates.csv is written there)')
+    p.add_argument('--jobs', type=int, default=None, help='worker processes (default: all cores)')
+    p.set_defaults(func=_generate)
+    p = subparsers.add_parser('render', help='picture of one closed candidate (headless)')
+    _common(p)
+    p.add_argument('--candidate', required=True, help='candidate id (from the generated table)')
+    p.add_argument('--out', required=True, help='PNG file')
+    p.add_argument('--width', type=int, default=640)
+    p.add_argument('--height', type=int, default=480)
+    p.add_argument('--yaw', type=float, default=None,
+                   help='camera yaw, degrees (default: across the approach axis)')
+    p.add_argument('--pitch', type=float, default=None, help='camera pitch, degrees (default -25)')
+    p.set_defaults(func=_render)

@@ -1,0 +1,142 @@
+"""``graspq train``, ``graspq score``, ``graspq report``: success prediction from try tables."""
+
+import json
+import sys
+
+from graspq_core.learning.splits import SPLITS
+
+
+def _train(args):
+    from tqdm import tqdm
+    from graspq_core.learning import datasets, splits
+    from graspq_core.learning.persistence import save_model
+    from graspq_core.learning.predictor import GraspSuccessPredictor
+    table = datasets.load_tries(args.data)
+    train_idx, test_idx = splits.train_test_indices(table, args.split, args.test_size, args.seed,
+                                                    test_hand=args.test_hand)
+    train, test = table.iloc[train_idx], table.iloc[test_idx]
+    predictor = GraspSuccessPredictor(
+        classifier=args.classifier, features=args.features, source=args.source,
+        label_by=args.label_by, cv_split=args.split if args.split != 'random' else 'groups',
+        grid=args.grid, n_splits=args.folds, seed=args.seed)
+    bar = tqdm(file=sys.stderr, disable=None, desc='train', unit='fit')
+
+    def progress(what):
+        bar.set_postfix_str(what)
+        bar.update()
+
+    predictor.fit(train, progress=progress)
+    scores = predictor.score_table(test)
+    split_info = {'how': args.split, 'seed': args.seed, 'test_size': args.test_size,
+                  'n_train': int(len(train)), 'n_test': int(len(test)),
+                  'test_objects': sorted(test['object_id'].unique().tolist()),
+                  'test_hands': sorted(test['hand'].unique().tolist())}
+    trained_on = 'train split'
+    if args.refit_all:
+        predictor.fit(table, progress=progress)
+        trained_on = 'all data (scores are from the train/test evaluation before the refit)'
+    bar.close()
+    card = save_model(predictor, args.out, scores={'test': scores},
+                      extra={'split': split_info, 'trained_on': trained_on,
+                             'datasets': [str(d) for d in args.data]})
+    if args.json:
+        print(json.dumps({'model': args.out, 'split': split_info, 'test': card['scores']['test'],
+                          'model_info': card['model_info'], 'synthetic': card['synthetic']}))
+    else:
+        t = card['scores']['test']
+        print(f'model written to {args.out} ({trained_on}); held-out {args.split} test, '
+              f'{split_info["n_test"]} tries: binary accuracy {t["binary"]["accuracy"]:.3f}, '
+              f'fragile filter {t["fragile_filter"]["accuracy"]:.3f}, Robust vs Futile '
+              f'{_f(t["robust_vs_futile"]["accuracy"])}, best single metric '
+              f'{t["best_single_metric"]["name"]} {t["best_single_metric"]["accuracy"]:.3f}')
+    return 0
+
+
+def _f(v):
+    return '-' if v is None else f'{v:.3f}'
+
+
+def _score(args):
+    from graspq_core.learning import datasets
+    from graspq_core.learning.persistence import _clean, load_model
+    predictor = load_model(args.model)
+    table = datasets.load_tries(args.data)
+    doc = _clean(predictor.score_table(table))
+    if args.json:
+        print(json.dumps(doc))
+    else:
+        print(f'{doc["n"]} tries: binary accuracy {_f(doc["binary"]["accuracy"])} '
+              f'(F1 {_f(doc["binary"]["f1"])}, AUC {_f(doc["binary"]["auc"])}), 3-class '
+              f'{_f(doc["three_class"]["accuracy"])}, fragile filter '
+              f'{_f(doc["fragile_filter"]["accuracy"])}, Robust vs Futile '
+              f'{_f(doc["robust_vs_futile"]["accuracy"])}, best single metric '
+              f'{doc["best_single_metric"]["name"]} {_f(doc["best_single_metric"]["accuracy"])}')
+    return 0
+
+
+def _report(args):
+    from graspq_core.learning import datasets, zoo
+    from graspq_core.learning.persistence import load_model
+    from graspq_core.learning.report import write_report
+    from graspq_core.errors import InputError
+    table = datasets.load_tries(args.data)
+    model = load_model(args.model) if args.model else None
+    classifiers = tuple(args.classifiers.split(',')) if args.classifiers else zoo.CLASSIFIERS
+    for name in classifiers:
+        if name not in zoo.CLASSIFIERS:
+            raise InputError(f'unknown classifier {name!r}; '
+                             f'choose from {", ".join(zoo.CLASSIFIERS)}')
+    results = write_report(table, args.out, model=model, split=args.split, seed=args.seed,
+                           classifiers=classifiers, grid=args.grid, n_splits=args.folds)
+    if args.json:
+        from graspq_core.learning.persistence import _clean
+        print(json.dumps(_clean({'out': args.out, 'predictor': results['predictor']['scores'],
+                                 'best_single_metric': results['best_single_metric']})))
+    else:
+        print(f'report written to {args.out}/report.md')
+    return 0
+
+
+def register(subparsers):
+    p = subparsers.add_parser('train', help='train the success predictor on try tables')
+    p.add_argument('--data', nargs='+', required=True, metavar='DIR',
+                   help='dataset directories (with tries.csv) or CSV files')
+    p.add_argument('--out', required=True, metavar='MODEL', help='model directory to write')
+    p.add_argument('--split', choices=SPLITS, default='objects',
+                   help='what the test split holds out (default: objects)')
+    p.add_argument('--test-size', type=float, default=0.2, help='share held out (default 0.2)')
+    p.add_argument('--test-hand', default=None, help="held-out hand for --split hand")
+    p.add_argument('--seed', type=int, default=0)
+    p.add_argument('--classifier', default='auto',
+                   help="zoo classifier name or 'auto' (best by grouped CV; default)")
+    p.add_argument('--features', default='QM', choices=('QM', 'QMO', 'QMG', 'QMOG'))
+    p.add_argument('--source', default='try', choices=('try', 'candidate'),
+                   help='metrics of the executed grasp (try) or of the candidate')
+    p.add_argument('--label-by', default='group_id', choices=('group_id', 'cluster_id'))
+    p.add_argument('--grid', default='full', choices=('full', 'small', 'none'))
+    p.add_argument('--folds', type=int, default=5,
+                   help='grouped CV folds for the search and calibration (default 5)')
+    p.add_argument('--refit-all', action='store_true',
+                   help='after the held-out evaluation, refit on all data before saving')
+    p.add_argument('--json', action='store_true', help='print a JSON document')
+    p.set_defaults(func=_train)
+
+    p = subparsers.add_parser('score', help='score a trained model on try tables (no retraining)')
+    p.add_argument('--model', required=True, metavar='MODEL', help='model directory')
+    p.add_argument('--data', nargs='+', required=True, metavar='DIR')
+    p.add_argument('--json', action='store_true', help='print a JSON document')
+    p.set_defaults(func=_score)
+
+    p = subparsers.add_parser('report', help='markdown + PNG report of try tables (and a model)')
+    p.add_argument('--data', nargs='+', required=True, metavar='DIR')
+    p.add_argument('--model', default=None, metavar='MODEL')
+    p.add_argument('--out', required=True, metavar='DIR', help='report directory')
+    p.add_argument('--split', choices=SPLITS, default='objects')
+    p.add_argument('--seed', type=int, default=0)
+    p.add_argument('--grid', default='small', choices=('full', 'small', 'none'),
+                   help='hyper-parameter grid of every search (default small)')
+    p.add_argument('--folds', type=int, default=10, help='CV folds on the training split')
+    p.add_argument('--classifiers', default=None,
+                   help='comma-separated subset of the seven classifiers (default all)')
+    p.add_argument('--json', action='store_true', help='print a JSON summary')
+    p.set_defaults(func=_report)

@@ -1,0 +1,377 @@
+"""Execution campaigns: pick candidates, run their clusters of tries on all cores, log them.
+
+``run_campaign`` replaces the thesis's human operator (who picked feasible candidates and object
+orientations) by a selection strategy over feasible candidates:
+
+``best``
+    highest quality first; quality = mean of the candidate's normalised metrics (NaN ignored).
+``random``
+    uniformly at random (seeded).
+``stratified``
+    the feasible candidates sorted by quality and cut into ``top`` equal strata, one drawn at
+    random from each, so that good, fair and bad grasps are all tried.
+
+A candidate is feasible under an orientation when step 3 of the protocol passes with the true
+object pose (no noise) and the robot at least ``protocol.select_clearance`` from the table (so
+that tracking and arm noise rarely turn it infeasible). Each selected candidate gives one cluster
+per feasible orientation (of the ``orientations`` most probable stable poses) and variant.
+Outputs: ``tries.csv`` (appended after every cluster, relabelled at the end with group labels)
+and, when a bag path is given, a rosbag2 bag with every try (:class:`graspq_core.bags.BagWriter`).
+A campaign is resumable: clusters already in ``tries.csv`` are skipped and the bag is appended
+to.
+"""
+
+import csv
+import json
+import math
+import multiprocessing
+import os
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from graspq_core.errors import InputError
+from graspq_core.execution import worker
+from graspq_core.execution.clusters import StopRule, group_labels, label
+from graspq_core.types import Pose
+
+METRIC_NAMES = ('QA1', 'QA2', 'QA3', 'QB1', 'QB2', 'QB3', 'QC1', 'QC2', 'QD1', 'QD2')
+SELECTIONS = ('best', 'random', 'stratified')
+
+
+@dataclass
+class CampaignSpec:
+    """What to execute.
+
+    object_spec : dict, keyword arguments of :func:`graspq_core.objects.load_object` (no variant)
+    hand : str
+    top : int, candidates to select
+    candidates_path : str or None, a ``candidates.csv``; None generates ``generate`` candidates
+    generate : int, candidates to generate when no table is given
+    selection : 'best' | 'random' | 'stratified'
+    orientations : int, the most probable stable poses to try
+    orientation_ids : sequence of int or None, exactly these stable poses instead
+    variants : tuple of str ('light', 'heavy'); ignored for a mass/density given object
+    rule : StopRule
+    seed : int
+    bag : str or None, bag folder
+    out_dir : str or None, folder of tries.csv (default: the bag's parent, else '.')
+    jobs : int or None (all cores)
+    config_path, config : execution settings file / overrides
+    record_stream : bool, record poses and joints of every try for the bag
+    """
+
+    object_spec: dict
+    hand: str
+    top: int = 5
+    candidates_path: str = None
+    generate: int = 200
+    selection: str = 'best'
+    orientations: int = 1
+    orientation_ids: tuple = None
+    variants: tuple = ('light',)
+    rule: StopRule = field(default_factory=StopRule)
+    seed: int = 0
+    bag: str = None
+    out_dir: str = None
+    jobs: int = None
+    config_path: str = None
+    config: dict = None
+    record_stream: bool = True
+
+    def validate(self):
+        if self.selection not in SELECTIONS:
+            raise InputError(f'unknown selection {self.selection!r} '
+                             f'(known: {", ".join(SELECTIONS)})')
+        if int(self.top) < 1:
+            raise InputError(f'--top must be at least 1, got {self.top}')
+        if int(self.orientations) < 1:
+            raise InputError(f'--orientations must be at least 1, got {self.orientations}')
+        if self.jobs is not None and int(self.jobs) < 1:
+            raise InputError(f'--jobs must be at least 1, got {self.jobs}')
+        if not self.variants:
+            raise InputError('give at least one object variant')
+        if self.bag is None and self.out_dir is None:
+            raise InputError('give a bag folder or an output folder')
+        self.rule.validate()
+        return self
+
+    @property
+    def table_dir(self):
+        if self.out_dir is not None:
+            return Path(self.out_dir)
+        return Path(self.bag).resolve().parent
+
+
+def _float(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def candidates_from_table(path, hand):
+    """Candidates (status ok) and their metrics from a ``candidates.csv``.
+
+    Returns
+    -------
+    list of (Candidate, dict metric -> value, dict metric_n -> value)
+    """
+    from graspq_core.candidates import Candidate
+    from graspq_core.generate import read_table
+    rows = read_table(path)
+    need = ['candidate_id', 'status', 'preshape_index'] + \
+        [f'pose_{k}' for k in ('x', 'y', 'z', 'qx', 'qy', 'qz', 'qw')]
+    if rows and any(k not in rows[0] for k in need):
+        raise InputError(f'{path} is not a candidate table (needs {", ".join(need)})')
+    out = []
+    for row in rows:
+        if row['status'] != 'ok':
+            continue
+        index = int(row['preshape_index'])
+        if not 0 <= index < len(hand.preshapes):
+            raise InputError(f'{path}: candidate {row["candidate_id"]} has preshape {index}, '
+                             f'hand {hand.name} has {len(hand.preshapes)}')
+        pose = Pose(np.array([_float(row[f'pose_{k}']) for k in 'xyz']),
+                    np.array([_float(row[f'pose_q{k}']) for k in 'xyzw']), 'object')
+        cand = Candidate(row['candidate_id'], row.get('object_id', ''), hand.name, pose,
+                         dict(hand.preshapes[index]), index)
+        out.append((cand, {m: _float(row.get(m)) for m in METRIC_NAMES},
+                    {m: _float(row.get(f'{m}_n')) for m in METRIC_NAMES}))
+    return out
+
+
+def quality(normalized):
+    """Mean of the finite normalised metrics (NaN when none): the ranking of 'best'."""
+    values = np.array([v for v in normalized.values() if np.isfinite(v)])
+    return float(values.mean()) if len(values) else math.nan
+
+
+def select(entries, feasible, top, strategy, rng):
+    """Pick ``top`` feasible candidates.
+
+    Parameters
+    ----------
+    entries : list of (Candidate, metrics, normalized)
+    feasible : dict candidate id -> list of feasible orientation ids
+    top : int; strategy : 'best' | 'random' | 'stratified'; rng : numpy Generator
+
+    Returns
+    -------
+    list of entries, in the order chosen
+    """
+    pool = [e for e in entries if feasible.get(e[0].id)]
+    if not pool:
+        return []
+    scores = np.array([quality(e[2]) for e in pool])
+    scores = np.where(np.isfinite(scores), scores, -np.inf)
+    ranked = [pool[i] for i in np.argsort(-scores, kind='stable')]
+    if strategy == 'best':
+        return ranked[:top]
+    if strategy == 'random':
+        return [pool[i] for i in rng.permutation(len(pool))[:top]]
+    strata = np.array_split(np.arange(len(ranked)), min(top, len(ranked)))
+    return [ranked[int(rng.choice(s))] for s in strata if len(s)]
+
+
+def feasible_orientations(spec, entries, progress=True):
+    """dict candidate id -> orientation ids whose step-3 check passes with the true pose."""
+    from tqdm import tqdm
+
+    from graspq_core.execution.protocol import feasible
+    worker.init(_settings(spec))
+    world, kin = worker.get_world(spec.variants[0])
+    n_poses = len(world.obj.stable_poses())
+    if spec.orientation_ids is not None:
+        wanted = [int(o) for o in spec.orientation_ids]
+        bad = [o for o in wanted if not 0 <= o < n_poses]
+        if bad:
+            raise InputError(f'{world.obj.id} has {n_poses} stable poses; no orientation {bad[0]}')
+    else:
+        wanted = list(range(min(int(spec.orientations), n_poses)))
+    clearance = float(world.cfg.protocol.select_clearance)
+    out = {}
+    for cand, _, _ in tqdm(entries, file=sys.stderr, disable=None if progress else True,
+                           desc='feasibility', unit='cand'):
+        ok = []
+        for o in wanted:
+            grasp = world.resting_pose(o) @ cand.pose.matrix()
+            if feasible(world, kin, grasp, cand.preshape, clearance=clearance)[0] == 'ok':
+                ok.append(o)
+        out[cand.id] = ok
+    return out
+
+
+def _static_frames(spec):
+    """The fixed frames of the world for the bag's /tf_static: table top centre, arm base."""
+    from graspq_core.execution.config import load_config
+    cfg = load_config(spec.config_path, spec.config)
+    table = Pose(np.array(list(cfg.table.center_xy) + [float(cfg.table.height)]),
+                 np.array([0.0, 0.0, 0.0, 1.0]), 'world')
+    return [('world', 'table', table), ('world', 'iiwa_base', Pose.identity())]
+
+
+def _settings(spec):
+    return {'object_spec': dict(spec.object_spec), 'hand': spec.hand, 'config': spec.config,
+            'config_path': spec.config_path, 'record_stream': spec.record_stream}
+
+
+def _variants(spec):
+    given = spec.object_spec.get('mass') is not None or spec.object_spec.get('density') is not None
+    return ('custom',) if given else tuple(spec.variants)
+
+
+def _done_clusters(path):
+    if not os.path.isfile(path):
+        return set()
+    with open(path, newline='', encoding='utf-8') as f:
+        return {row['cluster_id'] for row in csv.DictReader(f) if row.get('cluster_id')}
+
+
+def _cell(value):
+    if isinstance(value, float) and math.isnan(value):
+        return ''
+    return value
+
+
+def _candidate_entries(spec, hand):
+    if spec.candidates_path:
+        return candidates_from_table(spec.candidates_path, hand)
+    from graspq_core.generate import generate_table
+    out = spec.table_dir
+    summary = generate_table(dict(spec.object_spec), spec.hand, out, max_candidates=spec.generate,
+                             seed=spec.seed, jobs=spec.jobs)
+    return candidates_from_table(summary['path'], hand)
+
+
+def run_campaign(spec, progress=True):
+    """Execute a campaign (see the module docstring).
+
+    Returns
+    -------
+    dict summary: tries, scores (SUCCESS/FAIL/UNKNOWN counts), not_valid_share, clusters,
+    clusters_skipped, cluster_labels, group_labels, candidates, elapsed_s (all of it),
+    execution_s (running the tries), sim_s, sim_per_wall (sim_s / execution_s), table, bag
+    """
+    from tqdm import tqdm
+
+    from graspq_core.datasets_io import TRY_COLUMNS, read_tries_csv, try_row, write_tries_csv
+    from graspq_core.hands import load_hand
+
+    spec.validate()
+    start = time.perf_counter()
+    hand = load_hand(spec.hand)
+    rng = np.random.default_rng(spec.seed)
+    entries = _candidate_entries(spec, hand)
+    feasible = feasible_orientations(spec, entries, progress)
+    chosen = select(entries, feasible, int(spec.top), spec.selection, rng)
+    cand_metrics = {c.id: m for c, m, _ in chosen}
+    table_dir = spec.table_dir
+    table_dir.mkdir(parents=True, exist_ok=True)
+    table = table_dir / 'tries.csv'
+    done = _done_clusters(table)
+    tasks = []
+    for cand, _, _ in chosen:
+        for variant in _variants(spec):
+            for o in feasible[cand.id]:
+                cid, _ = worker.cluster_ids(cand.id, o, variant)
+                if cid not in done:
+                    tasks.append({'candidate': cand, 'orientation_id': o, 'variant': variant,
+                                  'rule': spec.rule, 'seed': spec.seed})
+    writer = None
+    if spec.bag is not None:
+        from graspq_core.bags import BagWriter
+        writer = BagWriter(spec.bag, append=True, static_transforms=_static_frames(spec)).open()
+    new_file = not table.exists() or table.stat().st_size == 0
+    counts = {'SUCCESS': 0, 'FAIL': 0, 'UNKNOWN': 0}
+    sim_s, tries = 0.0, 0
+    jobs = os.cpu_count() if spec.jobs is None else int(spec.jobs)
+    exec_start = time.perf_counter()
+    bar = tqdm(total=len(tasks), file=sys.stderr, disable=None if progress else True,
+               desc=f'{spec.object_spec.get("name")} x {spec.hand}', unit='cluster')
+    try:
+        with open(table, 'a', newline='', encoding='utf-8') as f:
+            csv_writer = csv.DictWriter(f, fieldnames=list(TRY_COLUMNS))
+            if new_file:
+                csv_writer.writeheader()
+
+            def consume(out):
+                nonlocal sim_s, tries
+                results = out['results']
+                cluster_label = label([r.record.score for r in results])
+                for r in results:
+                    row = try_row(r.record, cand_metrics.get(r.record.candidate_id),
+                                  cluster_label=cluster_label)
+                    csv_writer.writerow({k: _cell(v) for k, v in row.items()})
+                    counts[r.record.score] += 1
+                    sim_s += r.sim_time
+                    tries += 1
+                f.flush()
+                if writer is not None:
+                    for r in results:
+                        writer.write_try(r.record, r.stream)
+                bar.update(1)
+                bar.set_postfix(tries=tries, ok=counts['SUCCESS'], fail=counts['FAIL'],
+                                nv=counts['UNKNOWN'])
+
+            if jobs == 1 or len(tasks) <= 1:
+                worker.init(_settings(spec))
+                for task in tasks:
+                    consume(worker.run_cluster_task(task))
+            else:
+                ctx = multiprocessing.get_context('spawn')
+                with ProcessPoolExecutor(min(jobs, len(tasks)), mp_context=ctx,
+                                         initializer=worker.init,
+                                         initargs=(_settings(spec),)) as pool:
+                    futures = [pool.submit(worker.run_cluster_task, t) for t in tasks]
+                    for future in as_completed(futures):
+                        consume(future.result())
+    finally:
+        bar.close()
+        if writer is not None:
+            writer.close()
+    execution_s = time.perf_counter() - exec_start
+    rows = read_tries_csv(str(table)) if table.exists() else []
+    records = [_Row(r) for r in rows]
+    groups = group_labels(records)
+    for row in rows:
+        row['group_label'] = groups.get(row['group_id'], '')
+    if rows:
+        write_tries_csv(rows, table)
+    elapsed = time.perf_counter() - start
+    clusters_seen = {row['cluster_id']: row['cluster_label'] for row in rows}
+    return {'object': spec.object_spec.get('name'), 'hand': spec.hand, 'selection': spec.selection,
+            'candidates': len(chosen),
+            'candidates_feasible': sum(1 for v in feasible.values() if v),
+            'candidates_total': len(entries), 'clusters': len(tasks),
+            'clusters_skipped': len(done), 'tries': tries, 'scores': counts,
+            'not_valid_share': counts['UNKNOWN'] / tries if tries else 0.0,
+            'cluster_labels': _count(clusters_seen.values()),
+            'group_labels': _count(groups.values()),
+            'elapsed_s': elapsed, 'execution_s': execution_s, 'sim_s': sim_s,
+            'sim_per_wall': sim_s / execution_s if execution_s > 0 and tries else 0.0,
+            'table': str(table), 'bag': None if spec.bag is None else str(spec.bag)}
+
+
+def _count(labels):
+    out = {}
+    for value in labels:
+        out[value or 'UNLABELED'] = out.get(value or 'UNLABELED', 0) + 1
+    return out
+
+
+class _Row:
+    """A tries.csv row seen as a record by :func:`group_labels`."""
+
+    def __init__(self, row):
+        self.group_id = row['group_id']
+        self.score = row['score']
+
+
+def summary_json(summary):
+    """The summary as one JSON line (NaN-free)."""
+    return json.dumps(summary, default=float)

@@ -1,0 +1,187 @@
+"""Candidate tables: generate candidates, close them in parallel, write ``candidates.csv``.
+
+One row per candidate, the columns of docs/contracts.md (plus ``joint_positions``, the final
+joints as JSON). The pose columns are the pose the hand closed from (after the closure's approach
+to contact, see :class:`graspq_core.closure.ClosureSettings`). The table is resumable: candidate
+ids already in the file are skipped and new rows appended.
+"""
+
+import csv
+import json
+import math
+import multiprocessing
+import os
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+from graspq_core.errors import InputError
+
+METRIC_NAMES = ('QA1', 'QA2', 'QA3', 'QB1', 'QB2', 'QB3', 'QC1', 'QC2', 'QD1', 'QD2')
+COLUMNS = (['candidate_id', 'object_id', 'hand', 'status', 'n_contacts',
+            'pose_x', 'pose_y', 'pose_z', 'pose_qx', 'pose_qy', 'pose_qz', 'pose_qw',
+            'preshape_index', 'alpha', 'standoff', 'roll']
+           + list(METRIC_NAMES) + [f'{m}_n' for m in METRIC_NAMES]
+           + ['force_closure', 'contacts', 'joint_positions'])
+
+
+def _num(value):
+    value = float(value)
+    return '' if math.isnan(value) else repr(value)
+
+
+def candidate_row(candidate, result):
+    """One table row for a candidate and its :class:`ClosureResult`.
+
+    Returns
+    -------
+    dict column -> str or number
+    """
+    grasp = result.grasp
+    pose = grasp.hand_pose if grasp is not None else candidate.pose
+    approach = candidate.approach or {}
+    row = {'candidate_id': candidate.id, 'object_id': candidate.object_id,
+           'hand': candidate.hand, 'status': result.status,
+           'n_contacts': len(grasp.contacts) if grasp is not None else 0,
+           'preshape_index': candidate.preshape_index,
+           'alpha': _num(approach.get('alpha', math.nan)),
+           'standoff': _num(approach.get('standoff', math.nan)),
+           'roll': _num(approach.get('roll', math.nan))}
+    for key, value in zip(('pose_x', 'pose_y', 'pose_z'), pose.position):
+        row[key] = _num(value)
+    for key, value in zip(('pose_qx', 'pose_qy', 'pose_qz', 'pose_qw'), pose.quaternion):
+        row[key] = _num(value)
+    metrics = result.metrics
+    raw = metrics.raw if metrics is not None else {}
+    norm = metrics.normalized if metrics is not None else {}
+    for name in METRIC_NAMES:
+        row[name] = _num(raw.get(name, math.nan))
+        row[f'{name}_n'] = _num(norm.get(name, math.nan))
+    row['force_closure'] = int(bool(metrics.force_closure)) if metrics is not None else 0
+    contacts = [] if grasp is None else [
+        {'point': np.round(c.point, 6).tolist(), 'normal': np.round(c.normal, 6).tolist(),
+         'link': c.link, 'joints': list(c.joints)} for c in grasp.contacts]
+    row['contacts'] = json.dumps(contacts, separators=(',', ':'))
+    joints = {} if grasp is None or grasp.joint_positions is None else {
+        n: round(float(q), 6) for n, q in zip(grasp.joint_names, grasp.joint_positions)}
+    row['joint_positions'] = json.dumps(joints, separators=(',', ':'))
+    return row
+
+
+def done_ids(path):
+    """Candidate ids already in a table (empty when the file does not exist)."""
+    if not os.path.isfile(path):
+        return set()
+    with open(path, newline='') as f:
+        reader = csv.DictReader(f)
+        if reader.fieldnames is None:
+            return set()
+        if 'candidate_id' not in reader.fieldnames:
+            raise InputError(f'{path} is not a candidate table (no candidate_id column)')
+        return {row['candidate_id'] for row in reader}
+
+
+_WORKER = {}
+
+
+def _init_worker(object_spec, hand_name):
+    from graspq_core.hands import load_hand
+    from graspq_core.objects import load_object
+    _WORKER['object'] = load_object(**object_spec)
+    _WORKER['hand'] = load_hand(hand_name)
+
+
+def _close_chunk(candidates):
+    from graspq_core.closure import close_candidate
+    rows = []
+    for cand in candidates:
+        result = close_candidate(_WORKER['object'], _WORKER['hand'], cand)
+        rows.append(candidate_row(cand, result))
+    return rows
+
+
+def generate_table(object_spec, hand_name, out_dir, max_candidates=1000, seed=0, jobs=None,
+                   params=None, progress=True, chunk_size=8):
+    """Generate, close and evaluate candidates into ``out_dir/candidates.csv``.
+
+    Parameters
+    ----------
+    object_spec : dict, keyword arguments of :func:`graspq_core.objects.load_object`
+    hand_name : str
+    out_dir : str or Path
+    max_candidates : int
+    seed : int
+    jobs : int or None, worker processes (default: all cores); 1 runs in this process
+    params : CandidateParams or None (Table 4.2 defaults with ``max_candidates``)
+    progress : bool, tqdm bar on stderr
+    chunk_size : int, candidates per task
+
+    Returns
+    -------
+    dict summary: path, generated, skipped (already in the table), closed, in_collision,
+    no_contact, with_contact, force_closure, elapsed_s
+    """
+    from tqdm import tqdm
+
+    from graspq_core.candidates import CandidateParams, generate_candidates
+    from graspq_core.hands import load_hand
+    from graspq_core.objects import load_object
+
+    start = time.perf_counter()
+    obj = load_object(**object_spec)
+    hand = load_hand(hand_name)
+    params = params or CandidateParams(max_candidates=max_candidates)
+    candidates = generate_candidates(obj, hand, params, seed=seed)
+    os.makedirs(out_dir, exist_ok=True)
+    path = os.path.join(str(out_dir), 'candidates.csv')
+    done = done_ids(path)
+    todo = [c for c in candidates if c.id not in done]
+    jobs = os.cpu_count() if jobs is None else max(1, int(jobs))
+    counts = {'ok': 0, 'in_collision': 0, 'no_contact': 0}
+    force_closure = 0
+    new_file = not os.path.isfile(path) or os.path.getsize(path) == 0
+    chunks = [todo[i:i + chunk_size] for i in range(0, len(todo), chunk_size)]
+    with open(path, 'a', newline='') as f:
+        writer = csv.DictWriter(f, fieldnames=COLUMNS)
+        if new_file:
+            writer.writeheader()
+        bar = tqdm(total=len(todo), file=sys.stderr, disable=None if progress else True,
+                   desc=f'{obj.id} x {hand.name}', unit='cand')
+
+        def consume(rows):
+            nonlocal force_closure
+            for row in rows:
+                writer.writerow(row)
+                counts[row['status']] += 1
+                force_closure += int(row['force_closure'])
+            f.flush()
+            bar.update(len(rows))
+
+        hand_ref = str(hand.urdf_path.parent)
+        if jobs == 1:
+            _init_worker(object_spec, hand_ref)
+            for chunk in chunks:
+                consume(_close_chunk(chunk))
+        else:
+            # spawn, not fork: a forked child would inherit this process's pybullet state
+            with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context('spawn'),
+                                     initializer=_init_worker,
+                                     initargs=(object_spec, hand_ref)) as pool:
+                for rows in pool.map(_close_chunk, chunks):
+                    consume(rows)
+        bar.close()
+    return {'path': path, 'object': obj.id, 'hand': hand.name, 'generated': len(candidates),
+            'skipped': len(candidates) - len(todo), 'closed': len(todo),
+            'in_collision': counts['in_collision'], 'no_contact': counts['no_contact'],
+            'with_contact': counts['ok'], 'force_closure': force_closure,
+            'elapsed_s': round(time.perf_counter() - start, 3)}
+
+
+def read_table(path):
+    """Rows of a candidate table as dicts (strings as stored)."""
+    if not os.path.isfile(path):
+        raise InputError(f'no candidate table at {path}')
+    with open(path, newline='') as f:
+        return list(csv.DictReader(f))

@@ -1,0 +1,84 @@
+"""A hand loaded into a pybullet client: reset to a configuration, drive its motors, read its state.
+
+Loading the URDF is the slow part, so one :class:`HandBody` is made per hand and client and then
+reset for every candidate.
+"""
+
+import numpy as np
+import pybullet as pb
+
+from graspq_core.hands.model import pybullet_joint_index
+from graspq_core.hands.rules import build_motors
+
+
+class HandBody:
+    """A hand model as a fixed-base pybullet multibody.
+
+    Parameters
+    ----------
+    hand : HandModel
+    client : int, pybullet physics client id
+    """
+
+    def __init__(self, hand, client):
+        self.hand = hand
+        self.client = client
+        self.body = pb.loadURDF(str(hand.urdf_path), useFixedBase=True, physicsClientId=client,
+                                flags=pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_USE_IMPLICIT_CYLINDER)
+        self.index = pybullet_joint_index(self.body, client)
+        self.names = list(hand.joint_names)
+        self.joint_ids = np.array([self.index[n] for n in self.names])
+        self.link_names = {self.index['link:' + link]: link
+                           for link in hand.link_chains if 'link:' + link in self.index}
+        self.link_names[-1] = hand.root_link
+        self.motors = build_motors(hand)
+        closing = hand.description['closing']
+        self.speed = float(closing['speed'])
+        self.lag_tol = float(closing.get('lag_tol', 0.04))
+        self.hold_torque = float(closing.get('hold_torque', 5.0))
+        friction = float(hand.description.get('friction', 0.4))
+        for link in [-1] + list(range(pb.getNumJoints(self.body, physicsClientId=client))):
+            pb.changeDynamics(self.body, link, lateralFriction=friction, restitution=0.0,
+                              linearDamping=0.0, angularDamping=0.0, jointDamping=0.0,
+                              physicsClientId=client)
+        limits = hand.limits
+        self.lower = np.array([limits[n][0] for n in self.names])
+        self.upper = np.array([limits[n][1] for n in self.names])
+
+    def column(self, name):
+        return self.names.index(name)
+
+    def place(self, position, quaternion):
+        pb.resetBasePositionAndOrientation(self.body, position, quaternion,
+                                           physicsClientId=self.client)
+
+    def reset(self, config):
+        """Set every movable joint to ``config`` (missing joints: 0), at rest.
+
+        Parameters
+        ----------
+        config : dict joint name -> value
+
+        Returns
+        -------
+        (n_joints,) float, the joint vector in ``names`` order (clipped to the limits)
+        """
+        q = np.clip([float(config.get(n, 0.0)) for n in self.names], self.lower, self.upper)
+        for j, value in zip(self.joint_ids, q):
+            pb.resetJointState(self.body, int(j), float(value), 0.0, physicsClientId=self.client)
+        self.command(q, np.full(len(q), self.hold_torque))
+        return q
+
+    def command(self, targets, forces):
+        """Position-control every movable joint towards ``targets`` with at most ``forces``."""
+        pb.setJointMotorControlArray(self.body, self.joint_ids.tolist(), pb.POSITION_CONTROL,
+                                     targetPositions=list(map(float, targets)),
+                                     forces=list(map(float, forces)),
+                                     positionGains=[1.0] * len(targets),
+                                     velocityGains=[1.0] * len(targets),
+                                     physicsClientId=self.client)
+
+    def positions(self):
+        """(n_joints,) float, current joint values in ``names`` order."""
+        states = pb.getJointStates(self.body, self.joint_ids.tolist(), physicsClientId=self.client)
+        return np.array([s[0] for s in states])

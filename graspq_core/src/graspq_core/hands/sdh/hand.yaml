@@ -1,0 +1,46 @@
+# Schunk SDH, 7 DoF (docs/hands.md). Units: m, rad, N m, s.
+name: sdh
+title: Schunk SDH
+urdf: hand.urdf
+palm_offset: 0.0745        # mounting face -> palm surface (finger base plate), along +z
+friction: 0.4
+mimic:                     # one rotation axis turns fingers 1 and 2 in opposite senses
+  f2_rot_joint: [knuckle_joint, 1.0]
+# thesis H_J asks rotation 0, pi/4, pi/2, 3pi/4; the SDH axis stops at pi/2, so the same four steps
+# are spread over its range (0, pi/6, pi/3, pi/2). Fingers open as the SDH's own cylindrical preset
+# (proximal -30 deg, distal +30 deg: straight distal links parallel to the approach).
+preshapes:
+  - {knuckle_joint: 0.0, f1_prox_joint: -0.523599, f2_prox_joint: -0.523599, thumb_prox_joint: -0.523599,
+     f1_dist_joint: 0.523599, f2_dist_joint: 0.523599, thumb_dist_joint: 0.523599}
+  - {knuckle_joint: 0.523599, f1_prox_joint: -0.523599, f2_prox_joint: -0.523599, thumb_prox_joint: -0.523599,
+     f1_dist_joint: 0.523599, f2_dist_joint: 0.523599, thumb_dist_joint: 0.523599}
+  - {knuckle_joint: 1.047198, f1_prox_joint: -0.523599, f2_prox_joint: -0.523599, thumb_prox_joint: -0.523599,
+     f1_dist_joint: 0.523599, f2_dist_joint: 0.523599, thumb_dist_joint: 0.523599}
+  - {knuckle_joint: 1.570796, f1_prox_joint: -0.523599, f2_prox_joint: -0.523599, thumb_prox_joint: -0.523599,
+     f1_dist_joint: 0.523599, f2_dist_joint: 0.523599, thumb_dist_joint: 0.523599}
+open:                      # fully opened hand (fingers flat in the palm plane) used for area_max
+  f1_prox_joint: -1.570796
+  f2_prox_joint: -1.570796
+  thumb_prox_joint: -1.570796
+  f1_dist_joint: 0.0
+  f2_dist_joint: 0.0
+  thumb_dist_joint: 0.0
+closing:
+  rule: independent
+  speed: 1.75              # rad/s (SDH grip maximum 100 deg/s)
+  lag_tol: 0.025
+  hold_torque: 20.0        # the rotation axis keeps its preshape (geared, not backdrivable)
+  joints:                  # joint: torque threshold, N m (datasheet 2.1 proximal / 1.4 distal)
+    f1_prox_joint: 2.1
+    f1_dist_joint: 1.4
+    f2_prox_joint: 2.1
+    f2_dist_joint: 1.4
+    thumb_prox_joint: 2.1
+    thumb_dist_joint: 1.4
+fingers:
+  f1: {links: [f1_base, f1_prox, f1_dist], tip: [0.0, 0.0, 0.0665]}
+  f2: {links: [f2_base, f2_prox, f2_dist], tip: [0.0, 0.0, 0.0665]}
+  thumb: {links: [thumb_base, thumb_prox, thumb_dist], tip: [0.0, 0.0, 0.0665]}
+constants:                 # recompute with `graspq hands constants sdh`
+  area_max: 0.0474428
+  volume_max: 0.0533275

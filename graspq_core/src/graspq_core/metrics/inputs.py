@@ -1,0 +1,319 @@
+"""Checked grasp inputs for the metrics: arrays in, one-line :class:`InputError` out.
+
+Everything the metrics read goes through :func:`check_grasp` (Python arrays) or
+:func:`grasp_from_json` (the hand-agnostic JSON of ``graspq metrics``), so the metric functions
+themselves can assume finite, well-shaped, unit-normal input.
+"""
+
+from dataclasses import dataclass
+import math
+import numbers
+
+import numpy as np
+
+from graspq_core.errors import InputError
+from graspq_core.types import Joint
+
+#: Joint types the hand Jacobian understands (``continuous`` is a revolute joint without limits).
+REVOLUTE_TYPES = ('revolute', 'continuous')
+PRISMATIC_TYPES = ('prismatic',)
+
+# A normal shorter than this (relative to 1) is treated as having no direction at all.
+_MIN_NORMAL = 1e-12
+
+
+@dataclass
+class GraspInput:
+    """One checked grasp, in one frame, ready for the metrics.
+
+    points : (n, 3) float, metres, contact points
+    normals : (n, 3) float, unit, pointing into the object
+    center : (3,) float, metres, the object reference point p
+    distance_max : float, metres, > 0: torque scale rho and the QB1 normaliser
+    joint_origin, joint_axis : (n_q, 3) float, or None when no hand joints are known
+    joint_revolute : (n_q,) bool
+    joint_position, joint_lower, joint_upper : (n_q,) float
+    contact_joints : (n, n_q) bool, True where joint j moves contact i, or None when unknown
+    area_max, volume_max : float > 0 or None
+    friction : float >= 0, Coulomb mu
+    cone_edges : int >= 3, edges of each linearised friction cone
+    """
+
+    points: np.ndarray
+    normals: np.ndarray
+    center: np.ndarray
+    distance_max: float
+    joint_origin: np.ndarray = None
+    joint_axis: np.ndarray = None
+    joint_revolute: np.ndarray = None
+    joint_position: np.ndarray = None
+    joint_lower: np.ndarray = None
+    joint_upper: np.ndarray = None
+    contact_joints: np.ndarray = None
+    area_max: float = None
+    volume_max: float = None
+    friction: float = 0.4
+    cone_edges: int = 8
+
+    @property
+    def n_contacts(self):
+        return len(self.points)
+
+    @property
+    def n_joints(self):
+        return 0 if self.joint_origin is None else len(self.joint_origin)
+
+
+def _vectors(value, name, count=None):
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f'{name} must be numbers') from None
+    if count is None:
+        if arr.ndim != 2 or arr.shape[1] != 3:
+            raise InputError(f'{name} must have shape (n, 3), got {arr.shape}')
+    elif arr.shape != (count, 3):
+        raise InputError(f'{name} must have shape ({count}, 3), got {arr.shape}')
+    if not np.isfinite(arr).all():
+        bad = int(np.argwhere(~np.isfinite(arr))[0, 0])
+        raise InputError(f'{name}[{bad}] is not finite')
+    return arr
+
+
+def _vector3(value, name):
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f'{name} must be 3 numbers') from None
+    if arr.shape != (3,):
+        raise InputError(f'{name} must be 3 numbers, got shape {arr.shape}')
+    if not np.isfinite(arr).all():
+        raise InputError(f'{name} is not finite')
+    return arr
+
+
+def _number(value, name, positive=False, minimum=None, optional=False):
+    if value is None and optional:
+        return None
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InputError(f'{name} must be a number, got {value!r}')
+    value = float(value)
+    if not math.isfinite(value):
+        raise InputError(f'{name} is not finite')
+    if positive and value <= 0:
+        raise InputError(f'{name} must be > 0, got {value:g}')
+    if minimum is not None and value < minimum:
+        raise InputError(f'{name} must be >= {minimum:g}, got {value:g}')
+    return value
+
+
+def _unit_rows(arr, name):
+    norms = np.sqrt(np.einsum('ij,ij->i', arr, arr))
+    if norms.min() <= _MIN_NORMAL:
+        raise InputError(f'{name}[{int(np.argmin(norms))}] has zero length')
+    return arr / norms[:, None]
+
+
+def check_grasp(points, normals, center, distance_max, joints=None, contact_joints=None,
+                area_max=None, volume_max=None, friction=0.4, cone_edges=8):
+    """Check and pack one grasp; raise :class:`InputError` on anything malformed.
+
+    Parameters
+    ----------
+    points : (n, 3) float, metres
+        Contact points, n >= 1.
+    normals : (n, 3) float
+        Contact normals pointing into the object; any non-zero length (they are normalised).
+    center : (3,) float, metres
+        Object reference point p (the bounding-box centre in graspq).
+    distance_max : float, metres
+        Largest distance from p to a corner of the object's bounding box; > 0.
+    joints : list of :class:`graspq_core.types.Joint` or None
+        Hand joints in the frame of ``points``.
+    contact_joints : sequence of sequences of int, or None
+        For contact i, the indices into ``joints`` of the joints whose motion moves it.
+    area_max, volume_max : float > 0 or None
+        Per-hand constants for QB2 and QC2.
+    friction : float >= 0
+        Coulomb friction coefficient mu.
+    cone_edges : int >= 3
+        Edges of each linearised friction cone.
+
+    Returns
+    -------
+    GraspInput
+    """
+    points = _vectors(points, 'points')
+    if len(points) == 0:
+        raise InputError('a grasp needs at least one contact')
+    normals = _unit_rows(_vectors(normals, 'normals', len(points)), 'normals')
+    center = _vector3(center, 'center')
+    distance_max = _number(distance_max, 'distance_max', positive=True)
+    grasp = GraspInput(points, normals, center, distance_max,
+                       area_max=_number(area_max, 'area_max', positive=True, optional=True),
+                       volume_max=_number(volume_max, 'volume_max', positive=True, optional=True),
+                       friction=_number(friction, 'friction', minimum=0.0),
+                       cone_edges=_cone_edges(cone_edges))
+    if joints:
+        _pack_joints(grasp, joints, contact_joints)
+    return grasp
+
+
+def _cone_edges(value):
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        if isinstance(value, float) and value.is_integer():
+            value = int(value)
+        else:
+            raise InputError(f'cone_edges must be an integer, got {value!r}')
+    if value < 3:
+        raise InputError(f'cone_edges must be >= 3, got {value}')
+    return int(value)
+
+
+def _pack_joints(grasp, joints, contact_joints):
+    n_q = len(joints)
+    joints = [_joint_from_dict(j, f'joints[{i}]') if isinstance(j, dict) else j
+              for i, j in enumerate(joints)]
+    revolute = np.empty(n_q, dtype=bool)
+    for j, joint in enumerate(joints):
+        if joint.type in REVOLUTE_TYPES:
+            revolute[j] = True
+        elif joint.type in PRISMATIC_TYPES:
+            revolute[j] = False
+        else:
+            raise InputError(f'joints[{j}].type must be revolute, continuous or prismatic, '
+                             f'got {joint.type!r}')
+    # One array per field, checked at once; the slow per-joint path only names the culprit.
+    try:
+        origin = np.array([j.origin for j in joints], dtype=float)
+        axis = np.array([j.axis for j in joints], dtype=float)
+        limits = np.array([(j.position, j.lower, j.upper) for j in joints], dtype=float)
+        ok = (origin.shape == (n_q, 3) and axis.shape == (n_q, 3)
+              and np.isfinite(origin).all() and np.isfinite(axis).all()
+              and np.isfinite(limits).all())
+    except (TypeError, ValueError):
+        ok = False
+    if not ok:
+        for j, joint in enumerate(joints):
+            label = f'joints[{j}]'
+            _vector3(joint.origin, f'{label}.origin')
+            _vector3(joint.axis, f'{label}.axis')
+            for key in ('position', 'lower', 'upper'):
+                _number(getattr(joint, key), f'{label}.{key}')
+        raise InputError('joints are malformed')
+    wrong = np.flatnonzero(~(limits[:, 1] < limits[:, 2]))
+    if wrong.size:
+        j = int(wrong[0])
+        raise InputError(f'joints[{j}]: lower ({limits[j, 1]:g}) must be below upper '
+                         f'({limits[j, 2]:g})')
+    grasp.joint_origin = origin
+    grasp.joint_axis = _unit_rows(axis, 'joints.axis')
+    grasp.joint_revolute = revolute
+    grasp.joint_position, grasp.joint_lower, grasp.joint_upper = limits.T.copy()
+    if contact_joints is None:
+        return
+    if len(contact_joints) != grasp.n_contacts:
+        raise InputError(f'contact_joints must have one entry per contact '
+                         f'({grasp.n_contacts}), got {len(contact_joints)}')
+    mask = np.zeros((grasp.n_contacts, n_q), dtype=bool)
+    for i, indices in enumerate(contact_joints):
+        indices = list(indices or ())
+        for j in indices:
+            # type() first: the abstract-class check is slow and plain ints are the norm.
+            if not (type(j) is int or (isinstance(j, numbers.Integral)
+                                       and not isinstance(j, bool))) or not 0 <= j < n_q:
+                raise InputError(f'contacts[{i}].joints: {j!r} is not a joint index '
+                                 f'(0..{n_q - 1})')
+        mask[i, indices] = True
+    grasp.contact_joints = mask
+
+
+def _field(obj, key, where, kind=dict, required=True):
+    if not isinstance(obj, dict):
+        raise InputError(f'{where} must be a JSON object')
+    if key not in obj or obj[key] is None:
+        if required:
+            raise InputError(f'{where} has no "{key}"')
+        return None
+    value = obj[key]
+    if kind is not None and not isinstance(value, kind):
+        raise InputError(f'{where}.{key} must be a JSON {_KIND_NAMES[kind]}')
+    return value
+
+
+_KIND_NAMES = {dict: 'object', list: 'array', str: 'string'}
+
+
+def _joint_from_dict(spec, where):
+    if not isinstance(spec, dict):
+        raise InputError(f'{where} must be a JSON object')
+    return Joint(name=str(spec.get('name', '')),
+                 type=_field(spec, 'type', where, str),
+                 origin=_field(spec, 'origin', where, None),
+                 axis=_field(spec, 'axis', where, None),
+                 position=_field(spec, 'position', where, None),
+                 lower=_field(spec, 'lower', where, None),
+                 upper=_field(spec, 'upper', where, None))
+
+
+def grasp_from_json(obj):
+    """Check and pack one grasp given in the JSON form of ``graspq metrics``.
+
+    ``{"contacts": [{"point", "normal", "joints"?}], "object": {"center", "distance_max"},
+    "hand"?: {"joints"?: [{"type", "origin", "axis", "position", "lower", "upper"}],
+    "area_max"?, "volume_max"?}, "friction"?, "cone_edges"?}``; unknown keys are ignored.
+
+    Returns
+    -------
+    GraspInput
+    """
+    contacts = _field(obj, 'contacts', 'grasp', list)
+    if not contacts:
+        raise InputError('grasp.contacts is empty: a grasp needs at least one contact')
+    points, normals, contact_joints = [], [], []
+    for i, contact in enumerate(contacts):
+        where = f'contacts[{i}]'
+        points.append(_vector3(_field(contact, 'point', where, None), f'{where}.point'))
+        normal = _vector3(_field(contact, 'normal', where, None), f'{where}.normal')
+        if np.linalg.norm(normal) <= _MIN_NORMAL:
+            raise InputError(f'{where}.normal has zero length')
+        normals.append(normal)
+        contact_joints.append(_field(contact, 'joints', where, list, required=False))
+    body = _field(obj, 'object', 'grasp')
+    hand = _field(obj, 'hand', 'grasp', required=False) or {}
+    joints = [_joint_from_dict(spec, f'hand.joints[{j}]')
+              for j, spec in enumerate(_field(hand, 'joints', 'hand', list, required=False) or ())]
+    known = any(c is not None for c in contact_joints)
+    return check_grasp(
+        np.array(points), np.array(normals),
+        _field(body, 'center', 'object', None), _field(body, 'distance_max', 'object', None),
+        joints=joints or None,
+        contact_joints=[c or () for c in contact_joints] if known else None,
+        area_max=hand.get('area_max'), volume_max=hand.get('volume_max'),
+        friction=obj.get('friction', 0.4), cone_edges=obj.get('cone_edges', 8))
+
+
+_KEYWORDS = ('points', 'normals', 'center', 'distance_max', 'joints', 'contact_joints',
+             'area_max', 'volume_max', 'friction', 'cone_edges')
+
+
+def as_grasp_input(item):
+    """Turn one batch item into a :class:`GraspInput`.
+
+    ``item`` is a :class:`GraspInput` (used as is), a JSON-form dict (has ``"contacts"``) or a
+    dict of :func:`check_grasp` keyword arguments (has ``"points"``).
+    """
+    if isinstance(item, GraspInput):
+        return item
+    if isinstance(item, dict):
+        if 'contacts' in item:
+            return grasp_from_json(item)
+        if 'points' in item:
+            unknown = set(item) - set(_KEYWORDS)
+            if unknown:
+                raise InputError(f'unknown grasp field(s): {", ".join(sorted(unknown))}')
+            missing = {'points', 'normals', 'center', 'distance_max'} - set(item)
+            if missing:
+                raise InputError(f'grasp is missing {", ".join(sorted(missing))}')
+            return check_grasp(**item)
+    raise InputError('a grasp must be a JSON object with "contacts" (or a dict with "points")')

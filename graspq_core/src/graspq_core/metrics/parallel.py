@@ -1,0 +1,170 @@
+"""Spreading a metrics batch over a process pool.
+
+Pickling numpy arrays one by one costs more than evaluating a small grasp, so the parent checks
+each chunk and packs its grasps into a handful of concatenated arrays (JSON-form dicts, cheap to
+pickle, are checked by the workers instead). Chunks are submitted as soon as they are packed, so
+the parent's checking overlaps the workers' evaluation. The pool uses ``spawn`` (workers must not
+inherit the threads or pybullet clients of the caller) and is kept for later batches; a script
+that calls :func:`evaluate_batch` at import time (no ``if __name__ == '__main__'`` guard) cannot
+start spawn workers, and then the batch runs in the calling process with a warning.
+"""
+
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+import multiprocessing
+import sys
+
+import numpy as np
+
+from graspq_core.errors import InputError
+from graspq_core.metrics.inputs import GraspInput, as_grasp_input
+
+_POOLS = {}
+_FIELDS = ('points', 'normals', 'joint_origin', 'joint_axis', 'joint_revolute',
+           'joint_position', 'joint_lower', 'joint_upper')
+
+
+def pack(grasps):
+    """Concatenate checked grasps into a dict of a few arrays (cheap to pickle).
+
+    Parameters
+    ----------
+    grasps : list of GraspInput
+
+    Returns
+    -------
+    dict name -> ndarray; :func:`unpack` inverts it
+    """
+    def optional(value):
+        return np.nan if value is None else value
+
+    def cat(name, width):
+        parts = [getattr(g, name) for g in grasps if getattr(g, name) is not None]
+        shape = (0, width) if width else (0,)
+        return np.concatenate(parts) if parts else np.zeros(shape)
+
+    packed = {
+        'n': np.array([g.n_contacts for g in grasps], dtype=int),
+        'q': np.array([g.n_joints for g in grasps], dtype=int),
+        'cone_edges': np.array([g.cone_edges for g in grasps], dtype=int),
+        'center': np.array([g.center for g in grasps], dtype=float).reshape(-1, 3),
+        'distance_max': np.array([g.distance_max for g in grasps], dtype=float),
+        'friction': np.array([g.friction for g in grasps], dtype=float),
+        'area_max': np.array([optional(g.area_max) for g in grasps], dtype=float),
+        'volume_max': np.array([optional(g.volume_max) for g in grasps], dtype=float),
+        'has_contact_joints': np.array([g.contact_joints is not None for g in grasps], bool),
+        'contact_joints': np.concatenate(
+            [g.contact_joints.ravel() for g in grasps if g.contact_joints is not None]
+            or [np.zeros(0, bool)]),
+    }
+    for name in _FIELDS:
+        packed[name] = cat(name, 3 if name in ('points', 'normals', 'joint_origin',
+                                               'joint_axis') else 0)
+    return packed
+
+
+def unpack(packed):
+    """The list of GraspInput (views into ``packed``) that :func:`pack` packed."""
+    grasps = []
+    c = j = k = 0
+    for b, (n, q) in enumerate(zip(packed['n'].tolist(), packed['q'].tolist())):
+        grasp = GraspInput(packed['points'][c:c + n], packed['normals'][c:c + n],
+                           packed['center'][b], float(packed['distance_max'][b]),
+                           friction=float(packed['friction'][b]),
+                           cone_edges=int(packed['cone_edges'][b]))
+        area, volume = float(packed['area_max'][b]), float(packed['volume_max'][b])
+        grasp.area_max = None if np.isnan(area) else area
+        grasp.volume_max = None if np.isnan(volume) else volume
+        if q:
+            for name in _FIELDS[2:]:
+                setattr(grasp, name, packed[name][j:j + q])
+            if packed['has_contact_joints'][b]:
+                grasp.contact_joints = packed['contact_joints'][k:k + n * q].reshape(n, q)
+                k += n * q
+        grasps.append(grasp)
+        c += n
+        j += q
+    return grasps
+
+
+def _work(packed, raw_items):
+    from graspq_core.metrics.evaluate import _raw_batch
+    return _raw_batch(unpack(packed) + raw_items)
+
+
+def has_pool(jobs):
+    """Whether a pool of ``jobs`` workers is already running."""
+    return jobs in _POOLS
+
+
+def _pool(jobs):
+    pool = _POOLS.get(jobs)
+    if pool is None:
+        pool = ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context('spawn'))
+        _POOLS[jobs] = pool
+    return pool
+
+
+def _prepare(items, start):
+    """Split one chunk into packed checked grasps, raw JSON dicts and errors (global indices)."""
+    checked, checked_idx, raw, raw_idx, errors = [], [], [], [], []
+    for i, item in enumerate(items, start):
+        if isinstance(item, dict) and 'contacts' in item:
+            raw.append(item)
+            raw_idx.append(i)
+            continue
+        try:
+            checked.append(as_grasp_input(item))
+            checked_idx.append(i)
+        except InputError as exc:
+            errors.append((i, str(exc)))
+    return pack(checked), raw, checked_idx + raw_idx, errors
+
+
+def chunk_bounds(count, jobs, size=None, smallest=8):
+    """(start, stop) of each chunk: ``size`` each if given, else shrinking ("guided") chunks.
+
+    Guided chunks take a quarter of the remaining share of a worker each time, so the last ones are
+    small and the workers finish together without paying per-chunk overhead all along.
+    """
+    bounds, start = [], 0
+    while start < count:
+        step = size or max(smallest, min(512, (count - start) // (4 * jobs)))
+        bounds.append((start, min(count, start + step)))
+        start += step
+    return bounds
+
+
+def run(items, jobs, size=None, on_chunk=None):
+    """Evaluate ``items`` on ``jobs`` workers, in chunks of ``size`` (None: guided chunks).
+
+    Returns
+    -------
+    the ``_raw_batch`` tuple for all items in order, or None when the pool could not run
+    """
+    from graspq_core.metrics.evaluate import _empty_raw
+    out = _empty_raw(len(items))
+    pool = _pool(jobs)
+    pending = []
+    try:
+        for start, stop in chunk_bounds(len(items), jobs, size):
+            packed, raw, order, errors = _prepare(items[start:stop], start)
+            out[5].extend(errors)
+            pending.append((pool.submit(_work, packed, raw), order, stop - start))
+        for future, order, count in pending:
+            values, closure, area, volume, n_contacts, errors = future.result()
+            order = np.asarray(order, dtype=int)
+            if order.size:
+                out[0][order], out[1][order], out[2][order] = values, closure, area
+                out[3][order], out[4][order] = volume, n_contacts
+            out[5].extend((int(order[i]), msg) for i, msg in errors)
+            if on_chunk:
+                on_chunk(count)
+    except BrokenProcessPool:
+        _POOLS.pop(jobs, None)
+        print('graspq metrics: warning: the process pool could not start (is the caller '
+              "guarded by if __name__ == '__main__'?); evaluating in this process",
+              file=sys.stderr)
+        return None
+    out[5].sort()
+    return out

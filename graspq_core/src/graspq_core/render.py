@@ -1,0 +1,97 @@
+"""Headless pictures of a closed grasp: pybullet's TinyRenderer (no display needed), with the
+contacts drawn on top as red dots and their normals as green segments (drawn over the picture,
+since the contacts themselves are hidden between finger and object)."""
+
+import numpy as np
+import pybullet as pb
+
+
+def _camera(result, obj, yaw, pitch, distance):
+    center = np.asarray(obj.center, dtype=float)
+    distance = distance or 3.0 * float(obj.distance_max)
+    if yaw is not None:
+        return pb.computeViewMatrixFromYawPitchRoll(center.tolist(), distance, yaw,
+                                                    -30.0 if pitch is None else pitch, 0, 2)
+    # look across the approach axis, from slightly above, so fingers and object both show
+    approach = np.array([1.0, 0.0, 0.0])
+    if result.grasp is not None and result.grasp.hand_pose is not None:
+        approach = result.grasp.hand_pose.matrix()[:3, 2]
+    side = np.cross(approach, [0.0, 0.0, 1.0])
+    if np.linalg.norm(side) < 1e-3:
+        side = np.array([1.0, 0.0, 0.0])
+    side /= np.linalg.norm(side)
+    elevation = np.radians(25.0 if pitch is None else -pitch)
+    eye_dir = np.cos(elevation) * side + np.sin(elevation) * np.array([0.0, 0.0, 1.0])
+    return pb.computeViewMatrix((center + distance * eye_dir).tolist(), center.tolist(),
+                                [0.0, 0.0, 1.0])
+
+
+def project(points, view, proj, width, height):
+    """Pixel coordinates of world points.
+
+    Parameters
+    ----------
+    points : (n, 3) float, m
+    view, proj : 16 floats, pybullet's column-major matrices
+
+    Returns
+    -------
+    (n, 2) float, pixels (x right, y down)
+    """
+    v = np.asarray(view, dtype=float).reshape(4, 4, order='F')
+    p = np.asarray(proj, dtype=float).reshape(4, 4, order='F')
+    homog = np.c_[np.atleast_2d(points), np.ones(len(np.atleast_2d(points)))]
+    clip = homog @ (p @ v).T
+    ndc = clip[:, :3] / clip[:, 3:4]
+    return np.c_[(ndc[:, 0] + 1) / 2 * width, (1 - ndc[:, 1]) / 2 * height]
+
+
+def render_grasp(result, obj, path, client=None, size=(640, 480), yaw=None, pitch=None,
+                 distance=None, normal_length=0.02):
+    """Render the scene of the last closure (hand as closed, object, contacts) to a PNG.
+
+    Parameters
+    ----------
+    result : ClosureResult, the closure just made in ``client`` (its hand is still in place)
+    obj : ObjectModel
+    path : str, PNG file to write
+    client : int or None, the closure's client (default: the process client)
+    size : (width, height) pixels
+    yaw, pitch : float or None, degrees; None looks across the approach axis from 25 deg above
+    distance : float or None, m, camera to object centre (default: 3 x distance_max)
+    normal_length : float, m, length of the drawn normals
+
+    Returns
+    -------
+    (height, width, 3) uint8, the picture without the contact overlay
+    """
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    from graspq_core.closure import get_client
+    client = get_client() if client is None else client
+    width, height = size
+    view = _camera(result, obj, yaw, pitch, distance)
+    proj = pb.computeProjectionMatrixFOV(45, width / height, 0.01, 10.0)
+    img = pb.getCameraImage(width, height, view, proj, renderer=pb.ER_TINY_RENDERER,
+                            lightDirection=[1, 1, 2], shadow=0, physicsClientId=client)
+    rgb = np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))[:, :, :3]
+    fig = plt.figure(figsize=(width / 100, height / 100), dpi=100)
+    ax = fig.add_axes([0, 0, 1, 1])
+    ax.imshow(rgb)
+    ax.set_axis_off()
+    contacts = result.grasp.contacts if result.grasp is not None else []
+    if contacts:
+        points = np.array([c.point for c in contacts])
+        normals = np.array([c.normal for c in contacts])
+        a = project(points, view, proj, width, height)
+        b = project(points - normal_length * normals, view, proj, width, height)
+        for (x0, y0), (x1, y1) in zip(a, b):
+            ax.plot([x0, x1], [y0, y1], color=(0.1, 0.75, 0.1), linewidth=1.5)
+        ax.scatter(a[:, 0], a[:, 1], s=max(8, width / 40), color=(0.95, 0.0, 0.0), zorder=3)
+    ax.set_xlim(0, width)
+    ax.set_ylim(height, 0)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return rgb

@@ -1,0 +1,158 @@
+import numpy as np
+import pytest
+
+from graspq_core.execution.handmade import top_down_candidate, upright_orientation
+from graspq_core.execution.protocol import REASONS, lift_height, run_try
+from graspq_core.metrics import METRIC_NAMES
+from graspq_core.types import PROTOCOL_STEPS
+
+
+def _try(scene, candidate, orientation, seed, index=0, **kwargs):
+    return run_try(scene.world, scene.kin, candidate, orientation, np.random.default_rng(seed),
+                   index, **kwargs)
+
+
+@pytest.fixture(scope='module')
+def power(scenes):
+    """A wide power grasp on the light box: palm 1 cm above its top, fingers down its sides."""
+    scene = scenes('box', 'light')
+    orientation = upright_orientation(scene.obj)
+    return scene, top_down_candidate(scene.world, orientation, standoff=0.01), orientation
+
+
+def test_power_grasp_on_a_light_box_succeeds_through_all_ten_steps(power):
+    scene, cand, orientation = power
+    seen = []
+    result = _try(scene, cand, orientation, 0, 3, on_step=lambda step, i: seen.append((step, i)))
+    record = result.record
+    assert record.score == 'SUCCESS' and record.reason == 'ok' and record.last_step == 'RETURN'
+    assert [s for s, _ in seen] == list(PROTOCOL_STEPS[1:])
+    assert all(i == 3 for _, i in seen)
+    assert result.steps == list(PROTOCOL_STEPS[1:]) and not result.cancelled
+    assert record.hold_time == pytest.approx(3.0, abs=0.02)
+    assert record.lift_height == pytest.approx(0.15)
+    assert np.allclose(record.gravity, [0, 0, -1], atol=0.02)
+    # contacts in the object frame, on the box surface
+    assert len(record.contacts) >= 3
+    lo, hi = scene.obj.bounds
+    centre = scene.obj.center
+    for c in record.contacts:
+        assert np.all(c.point > lo - 0.004) and np.all(c.point < hi + 0.004)
+        assert abs(np.linalg.norm(c.normal) - 1) < 1e-6
+        assert np.dot(c.normal, c.point - centre) < 0  # normals point into the object
+    assert set(record.metrics) == set(METRIC_NAMES)
+    assert np.isfinite(record.metrics['QA1'])
+    # the estimate differs from the truth by tracking noise of a few millimetres
+    offset = np.linalg.norm(record.estimated_object_pose.position
+                            - record.true_object_pose.position)
+    assert 0 < offset < 0.03
+    assert result.sim_time > record.hold_time
+    assert result.stream is not None and len(result.stream['hand_poses']) > 10
+
+
+def test_same_seed_same_try_and_noise_makes_tries_differ(power):
+    scene, cand, orientation = power
+    a = _try(scene, cand, orientation, 11, record_stream=False).record
+    b = _try(scene, cand, orientation, 11, record_stream=False).record
+    c = _try(scene, cand, orientation, 12, record_stream=False).record
+    assert np.allclose(a.estimated_object_pose.position, b.estimated_object_pose.position)
+    assert not np.allclose(a.estimated_object_pose.position, c.estimated_object_pose.position)
+    assert not np.allclose(a.hand_pose.position, c.hand_pose.position)
+
+
+def test_fingertip_grasp_on_the_edge_of_a_heavy_toaster_fails(scenes):
+    # over one end of the 27 cm toaster, turned so that the fingertips catch its top edge
+    scene = scenes('toaster', 'heavy')
+    orientation = upright_orientation(scene.obj)
+    cand = top_down_candidate(scene.world, orientation, standoff=0.03, roll=np.pi / 2,
+                              offset=(0.12, 0.0))
+    record = _try(scene, cand, orientation, [5, 0], record_stream=False).record
+    assert record.score == 'FAIL'
+    assert record.reason in ('slipped_on_lift', 'dropped_on_hold')
+    assert record.last_step in ('LIFT', 'HOLD')
+    assert record.lift_height == pytest.approx(0.25)  # a large object
+    assert record.contacts
+
+
+def test_heavy_variant_of_a_marginal_grasp_fails_at_least_as_often(scenes):
+    # palm 3 cm above the bottle's cap: only the fingertips hold the cap
+    fails = {}
+    for variant in ('light', 'heavy'):
+        scene = scenes('bottle', variant)
+        orientation = upright_orientation(scene.obj)
+        cand = top_down_candidate(scene.world, orientation, standoff=0.03)
+        records = [_try(scene, cand, orientation, [5, i], i, record_stream=False).record
+                   for i in range(3)]
+        assert all(r.score in ('SUCCESS', 'FAIL') for r in records)
+        assert all(r.object_mass == scene.obj.mass for r in records)
+        fails[variant] = sum(r.score == 'FAIL' for r in records)
+    assert fails['heavy'] >= fails['light']
+
+
+def test_unreachable_object_is_not_valid_with_ik_failed(scenes):
+    far = {'table': {'center_xy': [1.9, 0.0]}, 'object': {'xy': [1.9, 0.0]}}
+    scene = scenes('box', 'light', config=far)
+    orientation = upright_orientation(scene.obj)
+    cand = top_down_candidate(scene.world, orientation)
+    seen = []
+    result = _try(scene, cand, orientation, 0, on_step=lambda s, i: seen.append(s))
+    assert result.record.score == 'UNKNOWN'
+    assert result.record.reason == 'ik_failed'
+    assert result.record.last_step == 'CHECK_FEASIBLE'
+    assert seen == ['INITIAL_POSE', 'ESTIMATE_POSE', 'CHECK_FEASIBLE']
+
+
+def test_grasp_through_the_table_is_a_table_collision(power):
+    scene, _, orientation = power
+    cand = top_down_candidate(scene.world, orientation, standoff=-0.2)
+    result = _try(scene, cand, orientation, 0, record_stream=False)
+    assert (result.record.score, result.record.reason) == ('UNKNOWN', 'table_collision')
+
+
+def test_hand_driven_into_the_object_is_a_collision_on_approach(power):
+    scene, _, orientation = power
+    cand = top_down_candidate(scene.world, orientation, standoff=-0.03)
+    seen = []
+    result = _try(scene, cand, orientation, 0, on_step=lambda s, i: seen.append(s),
+                  record_stream=False)
+    assert (result.record.score, result.record.reason) == ('UNKNOWN', 'collision_on_approach')
+    assert result.record.last_step == 'APPROACH' and seen[-1] == 'APPROACH'
+
+
+def test_cancel_during_the_lift_releases_the_object_then_stops(power):
+    scene, cand, orientation = power
+    world = scene.world
+    seen = []
+    result = _try(scene, cand, orientation, 1, on_step=lambda s, i: seen.append(s),
+                  cancel=lambda: 'LIFT' in seen)
+    assert result.cancelled
+    assert seen[-3:] == ['LIFT', 'PLACE', 'OPEN'] and 'RETURN' not in seen
+    assert (result.record.score, result.record.reason) == ('UNKNOWN', 'cancelled')
+    # released: the fingers are open and the object is back on the table
+    q_open = world.mhand.configuration(cand.preshape)
+    assert np.allclose(world.mhand.positions(), q_open, atol=0.1)
+    lowest = (scene.obj.mesh.vertices @ world.object_pose()[:3, :3].T
+              + world.object_pose()[:3, 3])[:, 2].min()
+    assert lowest < world.table_top + 0.01
+    # placed, not dropped: the hand came down to the grasp pose + 2 cm before opening
+    placed = result.stream['hand_poses'][-1][1].position[2]
+    grasped = result.record.hand_pose.position[2]
+    assert placed == pytest.approx(grasped + 0.02, abs=0.01)
+
+
+def test_reason_codes_are_documented_with_their_score():
+    for code, (score, meaning) in REASONS.items():
+        assert score in ('SUCCESS', 'FAIL', 'UNKNOWN') and meaning
+    for code in ('ok', 'ik_failed', 'table_collision', 'collision_on_approach',
+                 'object_moved_before_close', 'no_contact_on_close', 'slipped_on_lift',
+                 'dropped_on_hold'):
+        assert code in REASONS
+
+
+def test_large_objects_are_lifted_25_cm(scenes):
+    scene = scenes('box')
+    assert lift_height(scene.obj, scene.world.cfg) == pytest.approx(0.15)
+    from graspq_core.objects import load_object
+    toaster = load_object('toaster')
+    assert toaster.size_class == 'large'
+    assert lift_height(toaster, scene.world.cfg) == pytest.approx(0.25)

@@ -1,0 +1,107 @@
+import numpy as np
+import pytest
+
+from graspq_core.errors import InputError
+from graspq_core.learning import datasets
+from graspq_core.learning.labels import CLASSES
+from graspq_core.learning.predictor import GraspSuccessPredictor
+
+
+def test_shapes_and_probabilities(fitted_predictor, syn_table, syn_split):
+    _, test = syn_split
+    X = fitted_predictor.table_matrix(syn_table.iloc[test])
+    n = len(test)
+    for mode in ('two_step', 'direct'):
+        proba = fitted_predictor.predict_proba(X, mode=mode)
+        assert proba.shape == (n, 3)
+        assert np.allclose(proba.sum(axis=1), 1.0)
+        assert (proba >= 0).all() and (proba <= 1).all()
+        labels = fitted_predictor.predict(X, mode=mode)
+        assert labels.shape == (n,) and set(labels) <= set(CLASSES)
+    p = fitted_predictor.predict_success_proba(X)
+    assert p.shape == (n,) and ((p >= 0) & (p <= 1)).all()
+    assert fitted_predictor.features_ == datasets.QM
+
+
+def test_two_step_composition(fitted_predictor, syn_table):
+    X = fitted_predictor.table_matrix(syn_table.iloc[:20])
+    p1 = fitted_predictor.predict_fragile_proba(X)
+    p2 = fitted_predictor.predict_robust_proba(X)
+    proba = fitted_predictor.predict_proba(X)
+    assert np.allclose(proba[:, 1], p1)
+    assert np.allclose(proba[:, 0], (1 - p1) * p2)
+
+
+def test_inputs_dict_array_dataframe(fitted_predictor, syn_table):
+    row = syn_table.iloc[0]
+    as_dict = {name: float(row[name]) for name in datasets.QM}
+    as_array = np.array([as_dict[n] for n in datasets.QM])
+    a = fitted_predictor.predict_proba(as_dict)
+    b = fitted_predictor.predict_proba(as_array)
+    c = fitted_predictor.predict_proba(syn_table.iloc[:1])
+    assert a.shape == (1, 3) and np.allclose(a, b) and np.allclose(a, c)
+    out = fitted_predictor.predict_grasps([as_dict, dict(as_dict, QD2=None)])
+    assert out[0]['label'] in CLASSES
+    assert sum(out[1]['probabilities'].values()) == pytest.approx(1.0)
+    assert 0 <= out[0]['success_probability'] <= 1
+
+
+def test_bad_inputs(fitted_predictor):
+    with pytest.raises(InputError, match='missing the features QD2'):
+        fitted_predictor.predict_proba({n: 0.1 for n in datasets.QM[:-1]})
+    with pytest.raises(InputError, match=r'expected \(n, 7\)'):
+        fitted_predictor.predict_proba(np.zeros((2, 5)))
+    with pytest.raises(InputError):
+        fitted_predictor.predict_proba([['a'] * 7])
+    with pytest.raises(InputError, match='not fitted'):
+        GraspSuccessPredictor().predict_proba(np.zeros((1, 7)))
+    with pytest.raises(InputError):
+        fitted_predictor.predict_proba(np.zeros((1, 7)), mode='three_step')
+
+
+def test_held_out_objects_beat_chance(fitted_predictor, syn_table, syn_split):
+    _, test = syn_split
+    doc = fitted_predictor.score_table(syn_table.iloc[test])
+    assert set(syn_table['object_id'].iloc[test]).isdisjoint(
+        fitted_predictor.training_summary_['objects'])
+    b = doc['binary']
+    assert b['accuracy'] > 1 - b['null_error_rate']
+    assert doc['robust_vs_futile']['accuracy'] > 0.8  # homogeneous grasps are separable here
+    assert doc['best_single_metric']['name'] in fitted_predictor.single_metric_rules_
+    assert set(doc) >= {'n', 'binary', 'three_class', 'fragile_filter', 'robust_vs_futile',
+                        'best_single_metric'}
+
+
+def test_candidate_source_and_context_signal(syn_table):
+    sub = syn_table[syn_table['object_id'].isin(['syn_obj_00', 'syn_obj_01', 'syn_obj_02'])]
+    p = GraspSuccessPredictor(classifier='naive_bayes', features='QMOG', source='candidate',
+                              grid='none', n_splits=3).fit(sub)
+    assert len(p.features_) == 12
+    assert p.predict_proba(sub).shape == (len(sub), 3)  # reads cand_* columns
+    assert p.model_info_['binary']['classifier'] == 'naive_bayes'
+
+
+def test_auto_chooses_among_candidates(syn_table):
+    sub = syn_table[syn_table['object_id'].isin(['syn_obj_00', 'syn_obj_01', 'syn_obj_02'])]
+    p = GraspSuccessPredictor(classifier='auto', candidates=('naive_bayes', 'tree'), grid='small',
+                              n_splits=3).fit(sub)
+    assert {info['classifier'] for info in p.model_info_.values()} <= {'naive_bayes', 'tree'}
+
+
+def test_single_class_task_falls_back_to_constant(syn_table):
+    robust = syn_table[syn_table['group_label'] == 'ROBUST']
+    p = GraspSuccessPredictor(classifier='tree', grid='none', n_splits=3).fit(robust)
+    assert p.model_info_['fragile']['classifier'] == 'constant'
+    assert np.allclose(p.predict_proba(robust)[:, 0], 1.0)
+
+
+def test_bad_parameters(syn_table):
+    with pytest.raises(InputError):
+        GraspSuccessPredictor(classifier='forest').fit(syn_table)
+    with pytest.raises(InputError):
+        GraspSuccessPredictor(label_by='object_id').fit(syn_table)
+
+
+def test_calibration_recorded(fitted_predictor):
+    for task in ('binary', 'fragile', 'robust', 'three'):
+        assert fitted_predictor.model_info_[task]['calibrated'] in ('out-of-fold', 'ensemble')

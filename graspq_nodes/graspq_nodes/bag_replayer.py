@@ -1,0 +1,94 @@
+"""bag_replayer: plays a recorded bag back onto its topics with its timing (the stand-in for
+``ros2 bag play`` on machines without rosbag2), so that live nodes can relabel recorded tries.
+
+Messages are republished as recorded (serialised CDR, no conversion); a topic whose type has no
+Python message package here (e.g. tf2_msgs from the pip wheels) is skipped with a warning.
+The recorded durability is re-offered (transient_local for /tf_static).
+"""
+
+import importlib
+import time
+
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
+
+from graspq_core.bags import read_raw
+from graspq_core.errors import GraspqError, InputError
+from graspq_nodes.spin import declare, run
+
+
+def message_class(msgtype):
+    """'pkg/msg/Type' -> the rclpy message class, or None when it is not installed."""
+    package, _, name = msgtype.split('/')
+    try:
+        return getattr(importlib.import_module(f'{package}.msg'), name)
+    except (ImportError, AttributeError):
+        return None
+
+
+class BagReplayer(Node):
+
+    def __init__(self):
+        super().__init__('bag_replayer')
+        self._bag = declare(self, 'bag', '', 'bag folder (or .mcap file) to play')
+        self._rate = declare(self, 'rate', 1.0, 'playback speed factor (> 0; 1 = recorded timing)')
+        self._topics = declare(self, 'topics', [''], "topics to play ([''] = all)")
+        self._delay = declare(self, 'start_delay', 1.0, 's to wait for subscribers before playing')
+        self._exit = declare(self, 'exit_when_done', True, 'shut down after the last message')
+        if not self._bag:
+            raise InputError('parameter bag is required')
+        if not self._rate > 0:
+            raise InputError(f'rate must be > 0, got {self._rate}')
+        self._publishers = {}
+        self.played = 0
+        self.skipped = set()
+        self.create_timer(self._delay, self._play_once)
+        self._started = False
+
+    def _publisher(self, topic, msgtype, durability):
+        if topic not in self._publishers:
+            cls = message_class(msgtype)
+            qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL
+                             if durability == 'transient_local' else DurabilityPolicy.VOLATILE)
+            self._publishers[topic] = (cls, self.create_publisher(cls, topic, qos) if cls else None)
+            if cls is None:
+                self.skipped.add(f'{topic} ({msgtype})')
+                self.get_logger().warning(f'skipping {topic}: no Python type for {msgtype}')
+        return self._publishers[topic]
+
+    def _play_once(self):
+        if self._started:
+            return
+        self._started = True
+        topics = [t for t in self._topics if t] or None
+        t0_bag, t0_wall = None, time.monotonic()
+        try:
+            for topic, msgtype, t_ns, raw, durability in read_raw(self._bag, topics):
+                cls, pub = self._publisher(topic, msgtype, durability)
+                if pub is None:
+                    continue
+                if t0_bag is None:
+                    t0_bag = t_ns
+                delay = (t_ns - t0_bag) * 1e-9 / self._rate - (time.monotonic() - t0_wall)
+                if delay > 0:
+                    time.sleep(delay)
+                pub.publish(deserialize_message(raw, cls))
+                self.played += 1
+        except GraspqError as exc:
+            self.get_logger().error(str(exc))
+        self.get_logger().info(f'played {self.played} messages from {self._bag}'
+                               + (f'; skipped {", ".join(sorted(self.skipped))}'
+                                  if self.skipped else ''))
+        if self._exit:
+            time.sleep(0.5)  # let the last messages leave before shutting down
+            self.context.try_shutdown()  # spin ends with ExternalShutdownException: clean exit
+
+
+def main(args=None):
+    return run(BagReplayer, args)
+
+
+if __name__ == '__main__':
+    main()

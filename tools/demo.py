@@ -1,0 +1,145 @@
+"""`make demo`: graspq's main job on its embedded default.
+
+Brings the node suite up (separate processes), calls "rank grasps for object" for the default
+object and hand, executes the best candidates through the ExecuteGrasp action (the ten-step lift
+protocol in pybullet, every try logged to a rosbag2 MCAP bag under bags/), prints the ranked table
+with predictions and experimental scores, and shuts the suite down.
+"""
+
+import argparse
+import math
+import os
+import sys
+import threading
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def parse_args():
+    p = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    p.add_argument('--object', default='bottle')
+    p.add_argument('--hand', default='barrett')
+    p.add_argument('--candidates', type=int, default=120, help='candidates to generate and rank')
+    p.add_argument('--rank', type=int, default=8, help='ranked grasps to show')
+    p.add_argument('--execute', type=int, default=3, help='best candidates to execute')
+    p.add_argument('--tries', default='3-5', help='tries per candidate, MIN-MAX')
+    p.add_argument('--bag-dir', default=os.path.join(ROOT, 'bags', 'demo'))
+    p.add_argument('--seed', type=int, default=7)
+    return p.parse_args()
+
+
+def wait(future, timeout):
+    done = threading.Event()
+    future.add_done_callback(lambda _: done.set())
+    if not done.wait(timeout):
+        raise TimeoutError('no answer in time')
+    return future.result()
+
+
+def main():
+    args = parse_args()
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    import rclpy
+    from rclpy.action import ActionClient
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.parameter import Parameter
+
+    from graspq_core.cli.up import start_suite, stop_suite
+    from graspq_msgs.action import ExecuteGrasp
+    from graspq_msgs.srv import RankGrasps
+
+    min_tries, max_tries = (int(v) for v in args.tries.split('-'))
+    log_dir = os.path.join(ROOT, 'log', 'demo')
+    extra = ['-p', f'grasp_executor:bag_dir:={args.bag_dir}',
+             '-p', f'grasp_executor:object_id:={args.object}',
+             '-p', f'grasp_executor:hand:={args.hand}',
+             '-p', f'object_tracker:object_id:={args.object}']
+    print(f'[demo] starting the graspq suite (logs in {os.path.relpath(log_dir, ROOT)}/)')
+    procs = start_suite(log_dir=log_dir, extra_args=extra)
+    rclpy.init()
+    node = rclpy.create_node('graspq_demo')
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    spinner = threading.Thread(target=executor.spin, daemon=True)
+    spinner.start()
+    status = 1
+    try:
+        rank_client = node.create_client(RankGrasps, '/graspq/rank_grasps')
+        if not rank_client.wait_for_service(timeout_sec=60):
+            raise RuntimeError('grasp_ranker did not come up (see log/demo/)')
+        time.sleep(1.0)  # let the tracker's first poses reach the ranker
+        t0 = time.monotonic()
+        request = RankGrasps.Request(object_id=args.object, hand=args.hand, max_grasps=args.rank,
+                                     max_candidates=args.candidates, seed=args.seed)
+        ranked = wait(rank_client.call_async(request), 600)
+        if not ranked.success:
+            raise RuntimeError(f'rank_grasps failed: {ranked.message}')
+        print(f'[demo] rank_grasps: {ranked.message} in {time.monotonic() - t0:.1f} s')
+
+        action = ActionClient(node, ExecuteGrasp, '/graspq/execute_grasp')
+        if not action.wait_for_server(timeout_sec=60):
+            raise RuntimeError('grasp_executor did not come up (see log/demo/)')
+        executed = {}
+        for g in ranked.grasps[:args.execute]:
+            goal = ExecuteGrasp.Goal(candidate=g.evaluation.candidate, variant='light',
+                                     min_tries=min_tries, max_tries=max_tries)
+            steps = []
+            handle = wait(action.send_goal_async(
+                goal, feedback_callback=lambda f: steps.append(f.feedback)), 60)
+            if not handle.accepted:
+                raise RuntimeError(f'goal for {goal.candidate.id} rejected')
+            result = wait(handle.get_result_async(), 900).result
+            executed[g.evaluation.candidate.id] = result
+            scores = ' '.join(('S', 'F', '?')[(1, 2, 0).index(t.score.value)] for t in result.tries)
+            print(f'[demo] executed {g.evaluation.candidate.id}: {len(result.tries)} tries '
+                  f'[{scores}] -> {label_name(result.cluster_label.value)} '
+                  f'({len(steps)} feedback messages)')
+        print_table(ranked.grasps, executed)
+        bag = next((r.bag_path for r in executed.values() if r.bag_path), '')
+        if bag:
+            print(f'[demo] bag: {os.path.relpath(bag, ROOT)} '
+                  f'(graspq bag info {os.path.relpath(bag, ROOT)})')
+        status = 0
+    except (RuntimeError, TimeoutError) as exc:
+        print(f'[demo] error: {exc}', file=sys.stderr)
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+        codes = stop_suite(procs)
+        print('[demo] suite stopped: ' + ', '.join(f'{n}={c}' for n, c in codes.items()))
+    del Parameter
+    return status
+
+
+def label_name(value):
+    return ('UNLABELED', 'ROBUST', 'FRAGILE', 'FUTILE')[value]
+
+
+def fmt(v, digits=3):
+    return '   nan' if v is None or (isinstance(v, float) and math.isnan(v)) else f'{v:.{digits}f}'
+
+
+def print_table(grasps, executed):
+    cols = ('rank', 'candidate', 'QA1', 'QB1', 'QC1', 'QD1', 'FC', 'p_success', 'predicted',
+            'tries', 'label')
+    rows = []
+    for g in grasps:
+        m, p = g.evaluation.metrics, g.prediction
+        r = executed.get(g.evaluation.candidate.id)
+        tries = (''.join(('?', 'S', 'F')[t.score.value] for t in r.tries) if r else '-')
+        rows.append((str(g.rank), g.evaluation.candidate.id, fmt(m.qa1), fmt(m.qb1), fmt(m.qc1),
+                     fmt(m.qd1), 'yes' if m.force_closure else 'no', fmt(p.success_probability, 2),
+                     label_name(p.grasp_class.value), tries,
+                     label_name(r.cluster_label.value) if r else '-'))
+    widths = [max(len(c), *(len(row[i]) for row in rows)) for i, c in enumerate(cols)]
+    line = '  '.join(c.ljust(w) for c, w in zip(cols, widths))
+    print('\n' + line + '\n' + '-' * len(line))
+    for row in rows:
+        print('  '.join(v.ljust(w) for v, w in zip(row, widths)))
+    print()
+
+
+if __name__ == '__main__':
+    sys.exit(main())
