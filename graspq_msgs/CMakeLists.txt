@@ -9,9 +9,9 @@ find_package(geometry_msgs REQUIRED)
 find_package(sensor_msgs REQUIRED)
 find_package(action_msgs REQUIRED)
 
-file(GLOB _msg_files RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "msg/*.msg")
-file(GLOB _srv_files RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "srv/*.srv")
-file(GLOB _action_files RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "action/*.action")
+file(GLOB _msg_files CONFIGURE_DEPENDS RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "msg/*.msg")
+file(GLOB _srv_files CONFIGURE_DEPENDS RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "srv/*.srv")
+file(GLOB _action_files CONFIGURE_DEPENDS RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "action/*.action")
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   ${_msg_files}

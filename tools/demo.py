@@ -21,8 +21,10 @@ def parse_args():
     p.add_argument('--object', default='bottle')
     p.add_argument('--hand', default='barrett')
     p.add_argument('--candidates', type=int, default=120, help='candidates to generate and rank')
-    p.add_argument('--rank', type=int, default=8, help='ranked grasps to show')
-    p.add_argument('--execute', type=int, default=3, help='best candidates to execute')
+    p.add_argument('--rank', type=int, default=30, help='ranked grasps to ask for')
+    p.add_argument('--execute', type=int, default=3,
+                   help='best candidates to execute (infeasible ones are skipped, as the '
+                        'operator does in step 3 of the protocol)')
     p.add_argument('--tries', default='3-5', help='tries per candidate, MIN-MAX')
     p.add_argument('--bag-dir', default=os.path.join(ROOT, 'bags', 'demo'))
     p.add_argument('--seed', type=int, default=7)
@@ -81,7 +83,9 @@ def main():
         if not action.wait_for_server(timeout_sec=60):
             raise RuntimeError('grasp_executor did not come up (see log/demo/)')
         executed = {}
-        for g in ranked.grasps[:args.execute]:
+        for g in ranked.grasps:
+            if sum(r.cluster_label.value != 0 for r in executed.values()) >= args.execute:
+                break
             goal = ExecuteGrasp.Goal(candidate=g.evaluation.candidate, variant='light',
                                      min_tries=min_tries, max_tries=max_tries)
             steps = []
@@ -91,11 +95,15 @@ def main():
                 raise RuntimeError(f'goal for {goal.candidate.id} rejected')
             result = wait(handle.get_result_async(), 900).result
             executed[g.evaluation.candidate.id] = result
-            scores = ' '.join(('S', 'F', '?')[(1, 2, 0).index(t.score.value)] for t in result.tries)
-            print(f'[demo] executed {g.evaluation.candidate.id}: {len(result.tries)} tries '
-                  f'[{scores}] -> {label_name(result.cluster_label.value)} '
-                  f'({len(steps)} feedback messages)')
-        print_table(ranked.grasps, executed)
+            scores = ' '.join(('?', 'S', 'F')[t.score.value] for t in result.tries)
+            reasons = sorted({t.reason for t in result.tries})
+            print(f'[demo] executed rank {g.rank} {g.evaluation.candidate.id}: '
+                  f'{len(result.tries)} tries [{scores}] -> '
+                  f'{label_name(result.cluster_label.value)} ({", ".join(reasons)}; '
+                  f'{len(steps)} feedback messages)')
+        shown = [g for g in ranked.grasps
+                 if g.rank <= 8 or g.evaluation.candidate.id in executed]
+        print_table(shown, executed)
         bag = next((r.bag_path for r in executed.values() if r.bag_path), '')
         if bag:
             print(f'[demo] bag: {os.path.relpath(bag, ROOT)} '

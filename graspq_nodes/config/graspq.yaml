@@ -15,6 +15,7 @@ candidate_generator:
   ros__parameters:
     max_candidates: 200
     publish: true
+    table_clearance: 0.01               # m: with an object pose, drop hands reaching below the table
 metric_evaluator:
   ros__parameters:
     friction: 0.4

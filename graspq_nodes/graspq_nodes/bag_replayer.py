@@ -13,7 +13,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 
-from graspq_core.bags import read_raw
+from graspq_core.bags import bag_info, read_raw
 from graspq_core.errors import GraspqError, InputError
 from graspq_nodes.spin import declare, run
 
@@ -34,29 +34,51 @@ class BagReplayer(Node):
         self._bag = declare(self, 'bag', '', 'bag folder (or .mcap file) to play')
         self._rate = declare(self, 'rate', 1.0, 'playback speed factor (> 0; 1 = recorded timing)')
         self._topics = declare(self, 'topics', [''], "topics to play ([''] = all)")
-        self._delay = declare(self, 'start_delay', 1.0, 's to wait for subscribers before playing')
+        self._delay = declare(self, 'start_delay', 1.0, 's to wait before playing')
+        self._wait_subs = declare(self, 'wait_for_subscribers', 10.0,
+                                  'up to this many s more until every played topic has a '
+                                  'subscriber (0 = do not wait)')
         self._exit = declare(self, 'exit_when_done', True, 'shut down after the last message')
         if not self._bag:
             raise InputError('parameter bag is required')
         if not self._rate > 0:
             raise InputError(f'rate must be > 0, got {self._rate}')
-        self._publishers = {}
+        self._topic_publishers = {}
         self.played = 0
         self.skipped = set()
-        self.create_timer(self._delay, self._play_once)
+        wanted = [t for t in self._topics if t]
+        # Publishers first, playback after start_delay: subscribers must discover them before
+        # the first message, or (volatile QoS) they miss it.
+        for topic, meta in bag_info(self._bag)['topics'].items():
+            if not wanted or topic in wanted:
+                self._publisher(topic, meta['type'],
+                                'transient_local' if 'transient' in str(meta.get('durability'))
+                                else 'volatile')
+        self._created = time.monotonic()
+        self._timer = self.create_timer(0.1, self._maybe_play)
         self._started = False
 
+    def _maybe_play(self):
+        waited = time.monotonic() - self._created
+        if waited < self._delay:
+            return
+        pubs = [pub for _, pub in self._topic_publishers.values() if pub is not None]
+        ready = all(pub.get_subscription_count() > 0 for pub in pubs)
+        if ready or waited >= self._delay + self._wait_subs:
+            self._timer.cancel()
+            self._play_once()
+
     def _publisher(self, topic, msgtype, durability):
-        if topic not in self._publishers:
+        if topic not in self._topic_publishers:
             cls = message_class(msgtype)
             qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL
                              if durability == 'transient_local' else DurabilityPolicy.VOLATILE)
-            self._publishers[topic] = (cls, self.create_publisher(cls, topic, qos) if cls else None)
+            self._topic_publishers[topic] = (cls, self.create_publisher(cls, topic, qos) if cls else None)
             if cls is None:
                 self.skipped.add(f'{topic} ({msgtype})')
                 self.get_logger().warning(f'skipping {topic}: no Python type for {msgtype}')
-        return self._publishers[topic]
+        return self._topic_publishers[topic]
 
     def _play_once(self):
         if self._started:

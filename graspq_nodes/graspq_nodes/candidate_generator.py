@@ -12,7 +12,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from graspq_core.errors import GraspqError
 from graspq_core.pipeline import GraspPipeline
-from graspq_nodes.conversions import candidate_to_msg
+from graspq_nodes import conversions as cv
 from graspq_nodes.spin import declare, run
 
 # Latched: a late subscriber (the evaluator) still gets the last candidate set.
@@ -27,6 +27,9 @@ class CandidateGenerator(Node):
         self._default_max = declare(self, 'max_candidates', 200,
                                     'candidates per request when the request says 0')
         self._publish_topic = declare(self, 'publish', True, 'publish each set on /graspq/candidates')
+        self._clearance = declare(self, 'table_clearance', 0.01,
+                                  'with an object pose: drop candidates whose open hand comes '
+                                  'closer than this (m) to the table under the object')
         self.pipeline = pipeline or GraspPipeline()
         self._pub = self.create_publisher(GraspCandidateArray, '/graspq/candidates', LATCHED)
         self.create_service(GenerateCandidates, '/graspq/generate_candidates', self._on_generate,
@@ -34,18 +37,23 @@ class CandidateGenerator(Node):
 
     def _on_generate(self, request, response):
         try:
-            candidates = self.pipeline.generate(request.object_id, request.hand,
-                                                request.max_candidates or self._default_max,
-                                                request.seed)
+            pose = (cv.pose_from_msg(request.object_pose) if request.object_pose.header.frame_id
+                    else None)
+            candidates, dropped = self.pipeline.generate_counted(
+                request.object_id, request.hand,
+                request.max_candidates or self._default_max, request.seed, object_pose=pose,
+                clearance=self._clearance)
         except GraspqError as exc:
             response.success, response.message = False, str(exc)
             return response
         response.candidates.header.frame_id = 'object'
         response.candidates.header.stamp = self.get_clock().now().to_msg()
-        response.candidates.candidates = [candidate_to_msg(c) for c in candidates]
+        response.candidates.candidates = [cv.candidate_to_msg(c) for c in candidates]
         response.n_generated = len(candidates)
+        response.n_in_collision = dropped
         response.success = True
-        response.message = f'{len(candidates)} candidates for {request.object_id} / {request.hand}'
+        response.message = (f'{len(candidates)} candidates for {request.object_id} / {request.hand}'
+                            f' ({dropped} dropped: hand below the table)')
         if self._publish_topic:
             self._pub.publish(response.candidates)
         return response

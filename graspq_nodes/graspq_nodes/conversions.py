@@ -173,6 +173,10 @@ def evaluation_to_msg(candidate_msg, closure, stamp=None, frame_id='object'):
     msg.closure_status = CLOSURE_STATUS.get(closure.status, GraspEvaluation.CLOSURE_ERROR)
     msg.message = str(closure.info.get('message', closure.status)) if closure.info else closure.status
     grasp = closure.grasp
+    if grasp is not None and grasp.hand_pose is not None:
+        # closure approaches until touch and backs off by the standoff: the pose the hand really
+        # closed from is the candidate to execute
+        msg.candidate.hand_pose = pose_to_msg(grasp.hand_pose, candidate_msg.hand_pose.header.stamp)
     if grasp is not None:
         names = tuple(grasp.joint_names or ())
         msg.contacts = contacts_to_msg(grasp.contacts, [j.name for j in grasp.joints] or names)

@@ -53,6 +53,7 @@ class GraspExecutor(Node):
         self._tracked_event = threading.Condition()
         self._known = {}          # candidate id -> GraspCandidate msg seen on /graspq/candidates
         self._writer = None
+        self._goals = 0
         self.bag_path = ''
         self._truth_pub = self.create_publisher(PoseStamped, '/graspq/sim/object_pose_true',
                                                 POSE_QOS)
@@ -63,6 +64,9 @@ class GraspExecutor(Node):
         self.create_subscription(GraspCandidateArray, '/graspq/candidates', self._on_candidates,
                                  LATCHED, callback_group=topics)
         self.create_timer(1.0 / rate, self._publish_truth, callback_group=topics)
+        # Build the default scene now so the ground-truth pose (hence the tracked pose the ranker
+        # plans with) is the real resting pose from the start.
+        self._world(self._default_object, self._default_hand, 'light')
         self._action = ActionServer(
             self, ExecuteGrasp, '/graspq/execute_grasp', self._execute,
             goal_callback=lambda goal: GoalResponse.ACCEPT,
@@ -169,10 +173,16 @@ class GraspExecutor(Node):
                 state=f'try {try_index + 1}: {step.lower().replace("_", " ")}'))
 
         writer = self._bag()
+        self._goals += 1
+        cluster_id = f'{candidate.id}/o{self._orientation}/{variant}'
+        goal_tag = f'{time.strftime("%H%M%S")}-{self._goals}'
 
         def run_one(try_index):
+            # the same candidate may be executed by several goals: try ids stay unique
+            ids = {'cluster_id': cluster_id, 'group_id': candidate.id,
+                   'try_id': f'{cluster_id}/g{goal_tag}/t{try_index}'}
             tried = run_try(world, kin, candidate, orientation_id=self._orientation,
-                            rng=self._rng, try_index=try_index, on_step=on_step,
+                            rng=self._rng, try_index=try_index, ids=ids, on_step=on_step,
                             cancel=lambda: handle.is_cancel_requested,
                             estimate_pose=self._estimate_pose)
             if not tried.cancelled:

@@ -48,7 +48,7 @@ class GraspRanker(Node):
             self.pipeline = GraspPipeline()
             self.predictor, self.model_id = load_predictor(model)
         else:
-            self._clients = {
+            self._stage_clients = {
                 'generate': self.create_client(GenerateCandidates, names['generate_candidates'],
                                                callback_group=group),
                 'evaluate': self.create_client(EvaluateGrasps, names['evaluate_grasps'],
@@ -74,7 +74,7 @@ class GraspRanker(Node):
         return cv.pose_from_msg(latest)
 
     def _call(self, name, request):
-        client = self._clients[name]
+        client = self._stage_clients[name]
         if not client.wait_for_service(timeout_sec=min(5.0, self._timeout)):
             raise StageError(f'{client.srv_name} is not available')
         done = threading.Event()
@@ -88,10 +88,11 @@ class GraspRanker(Node):
             raise StageError(f'{client.srv_name}: {response.message}')
         return response
 
-    def _rank_services(self, request):
-        """(ranked list of (candidate msg, evaluation msg, prediction msg), n_cand, n_eval)."""
+    def _rank_services(self, request, object_pose):
+        """(list of (evaluation msg, prediction msg) by predicted success, n_cand, n_eval)."""
         gen = self._call('generate', GenerateCandidates.Request(
             object_id=request.object_id, hand=request.hand,
+            object_pose=cv.pose_to_msg(object_pose),
             max_candidates=request.max_candidates or self._default_candidates, seed=request.seed))
         candidates = gen.candidates.candidates
         if not candidates:
@@ -105,10 +106,11 @@ class GraspRanker(Node):
         pairs = sorted(zip(closed, pr.predictions), key=lambda ep: -ep[1].success_probability)
         return pairs, len(candidates), len(closed)
 
-    def _rank_in_process(self, request):
+    def _rank_in_process(self, request, object_pose):
         ranked, n_cand, n_eval = self.pipeline.rank(
             request.object_id, request.hand, self.predictor, max_grasps=1 << 30,
-            max_candidates=request.max_candidates or self._default_candidates, seed=request.seed)
+            max_candidates=request.max_candidates or self._default_candidates, seed=request.seed,
+            object_pose=object_pose)
         stamp = self.get_clock().now().to_msg()
         pairs = [(cv.evaluation_to_msg(cv.candidate_to_msg(r.candidate), r.closure, stamp),
                   cv.prediction_to_msg(r.candidate.id, r.prediction, self.model_id))
@@ -125,17 +127,21 @@ class GraspRanker(Node):
                 raise InputError('object_id and hand are required')
             object_pose = self._object_pose(request)
             rank = self._rank_in_process if self._in_process else self._rank_services
-            pairs, response.n_candidates, response.n_evaluated = rank(request)
+            pairs, response.n_candidates, response.n_evaluated = rank(request, object_pose)
         except GraspqError as exc:
             response.success, response.message = False, str(exc)
             return response
         stamp = self.get_clock().now().to_msg()
-        kept = [(e, p) for e, p in pairs if p.success_probability >= request.min_success_probability]
-        kept = kept[:request.max_grasps]
-        poses = []
-        for i, (evaluation, prediction) in enumerate(kept):
+        kept, poses = [], []
+        for evaluation, prediction in pairs:
+            if prediction.success_probability < request.min_success_probability:
+                continue
             pose = object_pose.compose(cv.pose_from_msg(evaluation.candidate.hand_pose, 'object'))
+            kept.append((evaluation, prediction))
             poses.append(pose)
+            if len(kept) >= request.max_grasps:
+                break
+        for i, ((evaluation, prediction), pose) in enumerate(zip(kept, poses)):
             response.grasps.append(RankedGrasp(rank=i + 1, evaluation=evaluation,
                                                prediction=prediction,
                                                hand_pose=cv.pose_to_msg(pose, stamp)))
@@ -148,7 +154,9 @@ class GraspRanker(Node):
 
 
 def main(args=None):
-    return run(GraspRanker, args)
+    # Each RankGrasps call blocks one thread while it waits for the stages' answers, which other
+    # threads receive: enough threads for concurrent calls.
+    return run(GraspRanker, args, threads=16)
 
 
 if __name__ == '__main__':

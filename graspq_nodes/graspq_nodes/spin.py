@@ -20,6 +20,11 @@ def run(node_factory, args=None, threads=None):
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:
+        # Ctrl-C can shut the context down while the executor builds its wait set; that is a
+        # normal shutdown, anything else is a real error.
+        if rclpy.ok():
+            raise
     except GraspqError as exc:
         # A bad parameter at start-up: one line, non-zero exit.
         print(f'{node_factory.__name__}: error: {exc}', file=sys.stderr)

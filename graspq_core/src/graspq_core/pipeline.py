@@ -69,14 +69,60 @@ class GraspPipeline:
         return client
 
     # --- stages ---------------------------------------------------------------------------------
-    def generate(self, object_id, hand, max_candidates=0, seed=0):
-        """Candidates for an object and hand (thesis 3.4). Returns list[candidates.Candidate]."""
+    def generate(self, object_id, hand, max_candidates=0, seed=0, object_pose=None,
+                 clearance=0.01):
+        """Candidates for an object and hand (thesis 3.4). Returns list[candidates.Candidate].
+
+        See :meth:`generate_counted` for ``object_pose`` and ``clearance``.
+        """
+        return self.generate_counted(object_id, hand, max_candidates, seed, object_pose,
+                                     clearance)[0]
+
+    def generate_counted(self, object_id, hand, max_candidates=0, seed=0, object_pose=None,
+                         clearance=0.01):
+        """(candidates, n_dropped): candidates for an object and hand, and how many were dropped.
+
+        object_pose : types.Pose or None, the object's pose in a frame whose z is up (world,
+            base_link) with the object resting on a support (table) at its lowest point; when
+            given, candidates whose open hand would reach below the support + ``clearance`` (m)
+            are dropped.
+        """
         from graspq_core.candidates import CandidateParams, generate_candidates
         obj, model = self.object(object_id), self.hand(hand)
         params = self.candidate_params or CandidateParams()
         if max_candidates:
             params = CandidateParams(**{**params.__dict__, 'max_candidates': int(max_candidates)})
-        return generate_candidates(obj, model, params, seed=int(seed))
+        candidates = generate_candidates(obj, model, params, seed=int(seed))
+        if object_pose is None:
+            return candidates, 0
+        keep = self.clear_of_support(obj, model, candidates, object_pose, clearance)
+        return [c for c, k in zip(candidates, keep) if k], len(candidates) - sum(keep)
+
+    def clear_of_support(self, obj, hand, candidates, object_pose, clearance=0.01):
+        """(n,) bool: the hand in its preshape at the candidate pose stays above the support.
+
+        The support is the horizontal plane through the object's lowest point in
+        ``object_pose.frame_id``; each hand link's bounding box must stay ``clearance`` above it.
+        """
+        from graspq_core.hands.bullet import HandBody
+        client = self._client()
+        bodies = self._local.__dict__.setdefault('bodies', {})
+        if (client, hand.name) not in bodies:
+            bodies[(client, hand.name)] = HandBody(hand, client)
+        body = bodies[(client, hand.name)]
+        world = object_pose.matrix()
+        vertices = np.asarray(obj.mesh.vertices, float)
+        support = float((vertices @ world[:3, :3].T + world[:3, 3])[:, 2].min()) + clearance
+        links = range(-1, pb.getNumJoints(body.body, physicsClientId=client))
+        keep = []
+        for c in candidates:
+            pose = object_pose.compose(c.pose)
+            body.place(pose.position, pose.quaternion)
+            body.reset({**hand.preshapes[0], **(c.preshape or {})})
+            lowest = min(pb.getAABB(body.body, link, physicsClientId=client)[0][2]
+                         for link in links)
+            keep.append(lowest >= support)
+        return keep
 
     def evaluate(self, object_id, candidates, friction=0.0):
         """Close each candidate's hand on the fixed object. Returns list[closure.ClosureResult]."""
@@ -127,8 +173,11 @@ class GraspPipeline:
         return out
 
     def rank(self, object_id, hand, predictor, max_grasps, min_success_probability=0.0,
-             max_candidates=0, seed=0):
+             max_candidates=0, seed=0, object_pose=None):
         """Generate, close, predict and sort by predicted success (highest first).
+
+        object_pose : types.Pose or None, drops candidates reaching below the table (see
+            :meth:`generate_counted`)
 
         Returns (list[RankedGrasp], n_candidates, n_evaluated). Grasps whose closure failed
         (in collision, no contact) are not ranked.
@@ -137,7 +186,7 @@ class GraspPipeline:
             raise InputError(f'max_grasps must be > 0, got {max_grasps}')
         if not 0.0 <= min_success_probability <= 1.0:
             raise InputError('min_success_probability must be in [0, 1]')
-        candidates = self.generate(object_id, hand, max_candidates, seed)
+        candidates = self.generate(object_id, hand, max_candidates, seed, object_pose)
         closures = self.evaluate(object_id, candidates)
         usable = [(c, r) for c, r in zip(candidates, closures)
                   if r.status == 'ok' and r.metrics is not None]

@@ -47,3 +47,15 @@ def metric_dir(tmp_path):
     tries.to_csv(data / 'tries.csv', index=False)
     (data / 'notes.csv').write_text('a,b\n1,2\n')   # no metric columns: skipped
     return data
+
+
+@pytest.fixture(scope='session')
+def tiny_model(tmp_path_factory):
+    """A small success model trained on SYNTHETIC try tables (hand benchmark and sweep tests)."""
+    from graspq_core.learning import GraspSuccessPredictor, save_model
+    from graspq_core.learning.synthetic import synthetic_campaign
+    table = synthetic_campaign(n_objects=3, candidates_per_object=8, seed=0)
+    predictor = GraspSuccessPredictor(classifier='logreg', grid='none', n_splits=3).fit(table)
+    path = tmp_path_factory.mktemp('model') / 'tiny'
+    save_model(predictor, str(path))
+    return str(path)

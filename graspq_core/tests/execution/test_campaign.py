@@ -118,8 +118,8 @@ def test_killed_campaign_leaves_readable_outputs_and_resumes(table, tmp_path):
     path, orientation = table
     command = [sys.executable, '-c', 'import sys; from graspq_core.cli import main; '
                'sys.exit(main(sys.argv[1:]))', 'execute', '--object', 'box', '--hand',
-               'barrett', '--candidates', str(path), '--tries', '2-3', '--weights', 'light,heavy',
-               '--orientations', str(orientation + 1), '--bag', str(tmp_path / 'bag'),
+               'barrett', '--candidates', str(path), '--tries', '3-5', '--weights', 'light,heavy',
+               '--orientation-ids', str(orientation), '--bag', str(tmp_path / 'bag'),
                '--jobs', '1', '--json']
     process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
     table_path = tmp_path / 'tries.csv'

@@ -53,9 +53,14 @@ def test_power_grasp_on_a_light_box_succeeds_through_all_ten_steps(power):
 def test_same_seed_same_try_and_noise_makes_tries_differ(power):
     scene, cand, orientation = power
     a = _try(scene, cand, orientation, 11, record_stream=False).record
-    b = _try(scene, cand, orientation, 11, record_stream=False).record
     c = _try(scene, cand, orientation, 12, record_stream=False).record
+    b = _try(scene, cand, orientation, 11, record_stream=False).record
+    # every try starts from the saved resting state: the same seed gives the same try,
+    # whatever ran before it
     assert np.allclose(a.estimated_object_pose.position, b.estimated_object_pose.position)
+    assert np.allclose(a.hand_pose.position, b.hand_pose.position, atol=1e-9)
+    assert len(a.contacts) == len(b.contacts)
+    assert np.allclose([x.point for x in a.contacts], [x.point for x in b.contacts], atol=1e-9)
     assert not np.allclose(a.estimated_object_pose.position, c.estimated_object_pose.position)
     assert not np.allclose(a.hand_pose.position, c.hand_pose.position)
 
@@ -117,6 +122,17 @@ def test_hand_driven_into_the_object_is_a_collision_on_approach(power):
                   record_stream=False)
     assert (result.record.score, result.record.reason) == ('UNKNOWN', 'collision_on_approach')
     assert result.record.last_step == 'APPROACH' and seen[-1] == 'APPROACH'
+
+
+def test_closing_far_above_the_object_touches_nothing_and_fails(power):
+    scene, _, orientation = power
+    cand = top_down_candidate(scene.world, orientation, standoff=0.2)
+    result = _try(scene, cand, orientation, 0, record_stream=False)
+    record = result.record
+    assert (record.score, record.reason, record.last_step) == ('FAIL', 'no_contact_on_close',
+                                                               'CLOSE')
+    assert record.contacts == [] and all(np.isnan(v) for v in record.metrics.values())
+    assert result.steps[-2:] == ['CLOSE', 'OPEN']
 
 
 def test_cancel_during_the_lift_releases_the_object_then_stops(power):

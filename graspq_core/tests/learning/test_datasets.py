@@ -125,3 +125,16 @@ def test_summary(syn_table):
     assert s['n'] == len(syn_table)
     assert sum(s['group_labels'].values()) == s['n_groups'] == syn_table['group_id'].nunique()
     assert len(s['objects']) == 6 and s['hands'] == ['barrett', 'sdh']
+
+
+def test_synthetic_table_round_trips_through_the_shared_writer(tmp_path):
+    from graspq_core.datasets_io import TRY_COLUMNS, write_tries_csv
+    table = synthetic_campaign(n_objects=2, candidates_per_object=2, seed=9)
+    assert set(TRY_COLUMNS) <= set(table.columns)
+    table.loc[0, 'QD2'] = np.nan  # written as an empty cell
+    path = write_tries_csv(table.to_dict('records'), tmp_path / 'tries.csv')
+    loaded = datasets.load_tries(str(path))
+    assert len(loaded) == (table['score'] != 'UNKNOWN').sum()
+    scored = table[table['score'] != 'UNKNOWN'].reset_index(drop=True)
+    assert np.allclose(loaded['QA1'], scored['QA1'])
+    assert loaded['group_label'].tolist() == scored['group_label'].tolist()

@@ -8,9 +8,9 @@ from graspq_core.learning.labels import binary_labels
 
 @pytest.fixture(scope='module')
 def small_xy(syn_table):
-    # three objects, every other try: small enough for the GP's O(n^3) fit
+    # three objects, every third try: small enough for the GP's O(n^3) fit
     sub = syn_table[syn_table['object_id'].isin(['syn_obj_00', 'syn_obj_01', 'syn_obj_02'])]
-    sub = sub.iloc[::2].reset_index(drop=True)
+    sub = sub.iloc[::3].reset_index(drop=True)
     X = datasets.feature_matrix(sub, 'QM')
     X[::17, 2] = np.nan  # undefined metrics must be imputed
     return sub, X, binary_labels(sub['score'])

@@ -100,7 +100,8 @@ def test_batch_accepts_json_dicts(equilateral):
 def test_process_pool_gives_the_same_results(random_grasp, monkeypatch):
     rng = np.random.default_rng(1)
     grasps = [random_grasp(rng, n) for n in (3, 4) * 6]
-    grasps[5] = {'points': [[0, 0, 0]]}
+    grasps[5] = {'points': [[0, 0, 0]]}                     # caught in the parent
+    grasps[7] = dict(grasps[7], normals=np.zeros((4, 3)))   # caught in a worker
     monkeypatch.setattr(evaluate_module, 'PARALLEL_MIN', 1)
     monkeypatch.setattr(evaluate_module, 'COLD_POOL_MIN', 1)
     serial = evaluate_batch(grasps, jobs=1)
@@ -109,6 +110,7 @@ def test_process_pool_gives_the_same_results(random_grasp, monkeypatch):
         assert np.array_equal(a.values, b.values, equal_nan=True)
         assert a.error == b.error
     assert parallel[5].error and 'missing' in parallel[5].error
+    assert parallel[7].error == 'normals[0] has zero length'
 
 
 def test_small_batches_do_not_start_a_pool(random_grasp, monkeypatch):

@@ -22,6 +22,9 @@ COMMAND_MODULES = (
     'graspq_core.cli.generate',
     'graspq_core.cli.bag',
     'graspq_core.cli.execute',
+    'graspq_core.cli.campaign',
+    'graspq_core.cli.relabel',
+    'graspq_core.cli.up',
 )
 
 

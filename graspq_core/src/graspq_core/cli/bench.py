@@ -14,6 +14,7 @@ BENCHES = {
     'bags': 'graspq_core.bags.bench:run',
     'closure': 'graspq_core.closure_bench:run',
     'execute': 'graspq_core.execution.bench:run',
+    'hands': 'graspq_core.analysis.hand_bench:run',
 }
 
 

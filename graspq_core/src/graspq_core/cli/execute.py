@@ -19,12 +19,18 @@ def _execute(args):
     for v in variants:
         if v not in ('light', 'heavy'):
             raise InputError(f'--weights takes light and/or heavy, got {v!r}')
-    overrides = json.loads(args.set) if args.set else None
+    try:
+        overrides = json.loads(args.set) if args.set else None
+        ids = None if args.orientation_ids is None else tuple(
+            int(v) for v in args.orientation_ids.split(',') if v.strip())
+    except ValueError as exc:
+        raise InputError(f'bad --set JSON or --orientation-ids list: {exc}') from None
     if overrides is not None and not isinstance(overrides, dict):
         raise InputError('--set takes a JSON object, e.g. {"friction": {"hand_object": 0.8}}')
     campaign = CampaignSpec(object_spec=spec, hand=args.hand, top=args.top or 5,
                             candidates_path=args.candidates, generate=args.generate,
                             selection=args.select, orientations=args.orientations,
+                            orientation_ids=ids,
                             variants=variants, rule=StopRule.parse(args.tries), seed=args.seed,
                             bag=args.bag, out_dir=args.out, jobs=args.jobs,
                             config_path=args.config, config=overrides,
@@ -38,7 +44,8 @@ def _execute(args):
               f'({summary["clusters"]} clusters, {summary["clusters_skipped"]} already done): '
               f'{s["SUCCESS"]} success, {s["FAIL"]} fail, {s["UNKNOWN"]} not valid '
               f'({100 * summary["not_valid_share"]:.0f} %); clusters {summary["cluster_labels"]}; '
-              f'{summary["elapsed_s"]:.1f} s, {summary["sim_per_wall"]:.1f} simulated s per s')
+              f'{summary["elapsed_s"]:.1f} s ({summary["execution_s"]:.1f} s executing, '
+              f'{summary["sim_per_wall"]:.1f} simulated s per s)')
         print(f'table: {summary["table"]}' + (f'  bag: {summary["bag"]}' if summary['bag'] else ''))
     return 0
 
@@ -62,6 +69,8 @@ def register(subparsers):
                    help='how candidates are picked (default best)')
     p.add_argument('--orientations', type=int, default=1,
                    help='most probable stable poses (gravity vectors) to try (default 1)')
+    p.add_argument('--orientation-ids', metavar='I,J',
+                   help='exactly these stable poses (indices, most probable first) instead')
     p.add_argument('--weights', default='light', help='object variants, e.g. light,heavy')
     p.add_argument('--tries', default='3-5', help='valid tries per cluster, MIN-MAX (default 3-5)')
     p.add_argument('--seed', type=int, default=0)

@@ -1,4 +1,5 @@
-"""``graspq hands list | constants HAND``: the hand models and their per-hand metric constants."""
+"""``graspq hands list | constants | benchmark | sweep``: hand models, their constants, the hand
+benchmark (thesis 6.2, 6.4) and design sweeps (thesis 6.5)."""
 
 import json
 
@@ -47,6 +48,73 @@ def _constants(args):
     return 0
 
 
+def _names(text, what):
+    names = [t.strip() for t in str(text).split(',') if t.strip()]
+    if not names:
+        from graspq_core.errors import InputError
+        raise InputError(f'--{what} needs a comma-separated list')
+    return names
+
+
+def _print(args, summary, lines):
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        print('\n'.join(lines))
+
+
+def _benchmark(args):
+    from graspq_core.analysis.hand_benchmark import (benchmark_hands, timing_note,
+                                                     write_benchmark_report)
+    result = benchmark_hands(_names(args.hands, 'hands'), _names(args.objects, 'objects'),
+                             args.out, candidates=args.candidates, seed=args.seed,
+                             jobs=args.jobs, model=args.model,
+                             sensitivity_references=args.sensitivity_references,
+                             sensitivity_variations=args.sensitivity_variations)
+    summary = write_benchmark_report(result, args.out)
+    summary['timing'] = timing_note(result)
+    lines = [f'{"hand":<28} {"grasps":>7} {"fc":>5} {"robust":>7} {"fragile":>8} {"futile":>7}']
+    for hand, row in result.summary.iterrows():
+        lines.append(f'{hand:<28} {int(row["with_contact"]):>7} {int(row["force_closure"]):>5} '
+                     f'{row["robust"]:>7.2f} {row["fragile"]:>8.2f} {row["futile"]:>7.2f}')
+    lines += [f'timing: {summary["timing"]}', f'report: {summary["report"]}']
+    _print(args, summary, lines)
+    return 0
+
+
+def _sweep(args):
+    from graspq_core.analysis.sweep import run_sweep, write_sweep_report
+    from graspq_core.hands.variants import parse_range
+    grid = [parse_range(p) for p in args.param]
+    designs, result, best = run_sweep(args.hand, grid, _names(args.objects, 'objects'), args.out,
+                                      candidates=args.candidates, seed=args.seed, jobs=args.jobs,
+                                      model=args.model,
+                                      sensitivity_references=args.sensitivity_references,
+                                      sensitivity_variations=args.sensitivity_variations)
+    summary = write_sweep_report(designs, result, best, grid, args.out, load_hand(args.hand).name)
+    lines = [f'{len(designs)} designs; best {best} (robust {designs.loc[best, "robust"]:.3f}, '
+             f'{int(designs.loc[best, "with_contact"])} grasps)', f'report: {summary["report"]}']
+    _print(args, summary, lines)
+    return 0
+
+
+def _evaluation_options(p, sensitivity_default):
+    p.add_argument('--objects', required=True, help='comma-separated object ids or mesh paths')
+    p.add_argument('--out', required=True, help='output folder (tables, report.md, PNGs, CSVs)')
+    p.add_argument('--candidates', type=int, default=100,
+                   help='candidates per hand and object (default 100; thesis 1000)')
+    p.add_argument('--model', default=None,
+                   help='success model directory (default: the shipped model)')
+    p.add_argument('--jobs', type=int, default=None, help='worker processes (default all cores)')
+    p.add_argument('--seed', type=int, default=0)
+    p.add_argument('--sensitivity-references', type=int, default=sensitivity_default,
+                   help=f'references per hand and object for GSI_N (default '
+                        f'{sensitivity_default}; thesis 20; 0 skips)')
+    p.add_argument('--sensitivity-variations', type=int, default=20,
+                   help='pose variations per reference (default 20; thesis 50)')
+    p.add_argument('--json', action='store_true', help='print one JSON summary on stdout')
+
+
 def register(subparsers):
     parser = subparsers.add_parser('hands', help='hand models: list them, compute their constants')
     sub = parser.add_subparsers(dest='hands_command', metavar='ACTION', required=True)
@@ -62,3 +130,15 @@ def register(subparsers):
     p.add_argument('--write', action='store_true', help="store the values in the hand's hand.yaml")
     p.add_argument('--json', action='store_true', help='print JSON')
     p.set_defaults(func=_constants)
+    p = sub.add_parser('benchmark', help='compare hands: metric statistics, GSI_N, feasibility, '
+                                         'predicted Robust/Fragile/Futile shares (thesis 6.2, 6.4)')
+    p.add_argument('--hands', required=True, help='comma-separated hand names or folders')
+    _evaluation_options(p, 2)
+    p.set_defaults(func=_benchmark)
+    p = sub.add_parser('sweep', help='design sweep over hand parameters (thesis 6.5)')
+    p.add_argument('--hand', required=True, help='base hand (its hand.yaml declares parameters)')
+    p.add_argument('--param', action='append', required=True, metavar='NAME=START:STOP:STEP',
+                   help='a design parameter and its values (STOP included; or NAME=V1,V2); '
+                        'repeat for a grid')
+    _evaluation_options(p, 0)
+    p.set_defaults(func=_sweep)

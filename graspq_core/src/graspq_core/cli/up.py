@@ -63,7 +63,8 @@ def _run(args):
     unknown = sorted(set(nodes) - set(SUITE) - {'bag_replayer'})
     if unknown:
         raise InputError(f'unknown node {unknown[0]}; the suite is {", ".join(SUITE)}')
-    procs = start_suite(nodes, args.params, args.log_dir)
+    extra = [a for p in args.param for a in ('-p', p)]
+    procs = start_suite(nodes, args.params, args.log_dir, extra)
     print(f'graspq up: started {", ".join(f"{n} (pid {p.pid})" for n, p in procs)}; '
           'Ctrl-C stops', file=sys.stderr)
     stopping = {'flag': False}
@@ -94,5 +95,7 @@ def register(subparsers):
     parser.add_argument('--params', help='ROS parameter file (default: the installed '
                                          'graspq_nodes/config/graspq.yaml)')
     parser.add_argument('--log-dir', help='write each node\'s output to DIR/<node>.log')
+    parser.add_argument('-p', '--param', action='append', default=[], metavar='NODE:NAME:=VALUE',
+                        help='override a parameter, e.g. success_predictor:model:=/path/model')
     parser.add_argument('--grace', type=float, default=10.0, help='seconds to wait on Ctrl-C')
     parser.set_defaults(func=_run)

@@ -9,10 +9,16 @@
 Conventions and defaults: ``docs/execution.md`` and ``config.yaml`` next to this file.
 """
 
+from graspq_core.execution.arm import ArmKinematics
+from graspq_core.execution.campaign import CampaignSpec, run_campaign
 from graspq_core.execution.clusters import (ClusterSummary, StopRule, group_labels, label,
                                             majority, run_cluster, summarize)
 from graspq_core.execution.config import load_config
-from graspq_core.execution.protocol import REASONS, TryResult, run_try
+from graspq_core.execution.handmade import top_down_candidate, upright_orientation
+from graspq_core.execution.protocol import REASONS, TryResult, feasible, run_try
+from graspq_core.execution.world import World, gravity_in_object
 
-__all__ = ['ClusterSummary', 'StopRule', 'group_labels', 'label', 'majority', 'run_cluster',
-           'summarize', 'load_config', 'REASONS', 'TryResult', 'run_try']
+__all__ = ['ArmKinematics', 'CampaignSpec', 'ClusterSummary', 'REASONS', 'StopRule', 'TryResult',
+           'World', 'feasible', 'gravity_in_object', 'group_labels', 'label', 'load_config',
+           'majority', 'run_campaign', 'run_cluster', 'run_try', 'summarize',
+           'top_down_candidate', 'upright_orientation']

@@ -283,6 +283,7 @@ def run_campaign(spec, progress=True):
                     tasks.append({'candidate': cand, 'orientation_id': o, 'variant': variant,
                                   'rule': spec.rule, 'seed': spec.seed})
     writer = None
+    clock = [_bag_end(spec.bag) if spec.bag is not None else 0.0]  # the bag's timeline so far
     if spec.bag is not None:
         from graspq_core.bags import BagWriter
         writer = BagWriter(spec.bag, append=True, static_transforms=_static_frames(spec)).open()
@@ -313,7 +314,7 @@ def run_campaign(spec, progress=True):
                 f.flush()
                 if writer is not None:
                     for r in results:
-                        writer.write_try(r.record, r.stream)
+                        writer.write_try(*_on_timeline(r, clock))
                 bar.update(1)
                 bar.set_postfix(tries=tries, ok=counts['SUCCESS'], fail=counts['FAIL'],
                                 nv=counts['UNKNOWN'])
@@ -355,6 +356,32 @@ def run_campaign(spec, progress=True):
             'elapsed_s': elapsed, 'execution_s': execution_s, 'sim_s': sim_s,
             'sim_per_wall': sim_s / execution_s if execution_s > 0 and tries else 0.0,
             'table': str(table), 'bag': None if spec.bag is None else str(spec.bag)}
+
+
+def _bag_end(bag):
+    """s, the last message time of an existing bag (0 for a new or empty one)."""
+    from graspq_core.bags import bag_info
+    if not (Path(bag) / 'metadata.yaml').exists():
+        return 0.0
+    return bag_info(bag)['end_ns'] * 1e-9
+
+
+def _on_timeline(result, clock, gap=1.0):
+    """(record, stream) of a try shifted to start ``gap`` s after ``clock[0]``, which advances.
+
+    Workers keep their own simulation clocks; laid end to end in arrival order, the bag's tries
+    replay one after the other instead of overlapping."""
+    import copy
+    record = copy.copy(result.record)
+    start = record.stamp - result.sim_time
+    delta = clock[0] + gap - start
+    record.stamp = record.stamp + delta
+    clock[0] = record.stamp
+    stream = None
+    if result.stream is not None:
+        stream = {key: [(t + delta,) + tuple(rest) for t, *rest in values]
+                  for key, values in result.stream.items()}
+    return record, stream
 
 
 def _count(labels):

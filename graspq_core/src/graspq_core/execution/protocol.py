@@ -38,6 +38,7 @@ REASONS = {
     'slipped_on_lift': ('FAIL', 'the object was not lifted with the hand (step 6)'),
     'dropped_on_hold': ('FAIL', 'the object fell out of the hand during the hold (step 7)'),
     'cancelled': ('UNKNOWN', 'the try was cancelled before its score was known'),
+    'no_pose_estimate': ('UNKNOWN', 'no object pose estimate arrived from the tracker (step 2)'),
 }
 
 
@@ -200,7 +201,7 @@ def _recorder(world, stream, noise, rng):
 
 
 def run_try(world, kin, candidate, orientation_id=0, rng=None, try_index=0, ids=None,
-            on_step=None, cancel=None, record_stream=True):
+            on_step=None, cancel=None, record_stream=True, estimate_pose=None):
     """Run the ten-step protocol once.
 
     Parameters
@@ -216,6 +217,9 @@ def run_try(world, kin, candidate, orientation_id=0, rng=None, try_index=0, ids=
     cancel : callable() -> bool or None, polled between steps; when it returns True the try
         stops, releasing the object first if the hand may hold it
     record_stream : bool, sample the try's time series (:attr:`TryResult.stream`)
+    estimate_pose : callable(true Pose) -> Pose or None, or None; step 2's pose estimate (world
+        frame), e.g. from a live tracker; None (the default) simulates the tracker's noise here.
+        A callable returning None makes the try Not valid (``no_pose_estimate``)
 
     Returns
     -------
@@ -225,13 +229,13 @@ def run_try(world, kin, candidate, orientation_id=0, rng=None, try_index=0, ids=
     stream_rng = np.random.default_rng(rng.integers(2 ** 63))
     try:
         return _run(world, kin, candidate, orientation_id, rng, stream_rng, try_index, ids,
-                    on_step, cancel, record_stream)
+                    on_step, cancel, record_stream, estimate_pose)
     finally:
         world.recorder = None
 
 
 def _run(world, kin, candidate, orientation_id, rng, stream_rng, try_index, ids, on_step,
-         cancel, record_stream):
+         cancel, record_stream, estimate_pose=None):
     cfg, obj, hand = world.cfg, world.obj, world.hand
     p, arm = cfg.protocol, cfg.arm
     t = _Try(world, kin, on_step, cancel, try_index)
@@ -280,6 +284,7 @@ def _run(world, kin, candidate, orientation_id, rng, stream_rng, try_index, ids,
     # 1: initial pose; the object rests in its stable pose and settles
     t.enter('INITIAL_POSE')
     q_init = np.asarray(arm.initial_joints, float)
+    world.restore_rest(orientation_id)  # the same start whatever ran before
     world.set_arm(q_init, teleport_hand=True)
     mh.reset(q_open)
     world.set_object_pose(rest)
@@ -292,7 +297,13 @@ def _run(world, kin, candidate, orientation_id, rng, stream_rng, try_index, ids,
 
     # 2: the tracker's estimate
     t.enter('ESTIMATE_POSE')
-    estimate = noisy_pose(_pose(true), noise, rng).matrix()
+    if estimate_pose is None:
+        estimate = noisy_pose(_pose(true), noise, rng).matrix()
+    else:
+        estimated = estimate_pose(_pose(true))
+        if estimated is None:
+            return finish('no_pose_estimate', 'ESTIMATE_POSE')
+        estimate = estimated.matrix()
     record.estimated_object_pose = _pose(estimate)
     if (out := stop_if_cancelled()) is not None:
         return out

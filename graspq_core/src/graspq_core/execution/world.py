@@ -311,7 +311,8 @@ class World:
         little differently, e.g. a faceted bottle lying on its side rolls onto another facet.
         The object is dropped in the stable pose with the robot in its initial pose and simulated
         until it rests (``protocol.rest_time`` at most), so that every try starts from a pose
-        the simulation keeps.
+        the simulation keeps. The whole simulation state is saved then
+        (:meth:`restore_rest`), so that tries do not depend on what ran before them.
         """
         cache = self.__dict__.setdefault('_resting', {})
         key = int(orientation_id)
@@ -326,8 +327,14 @@ class World:
                 linear, angular = pb.getBaseVelocity(self.object_body, physicsClientId=self.client)
                 if np.linalg.norm(linear) < 1e-3 and np.linalg.norm(angular) < 1e-2:
                     break
-            cache[key] = self.object_pose()
-        return cache[key].copy()
+            cache[key] = (self.object_pose(), pb.saveState(physicsClientId=self.client))
+        return cache[key][0].copy()
+
+    def restore_rest(self, orientation_id):
+        """Reset the whole simulation (bodies, velocities, contact caches) to the state saved
+        when stable pose ``orientation_id`` came to rest: the start of every try."""
+        self.resting_pose(orientation_id)
+        pb.restoreState(self._resting[int(orientation_id)][1], physicsClientId=self.client)
 
     def set_object_pose(self, world_from_object):
         """Teleport the object (its mesh frame to ``world_from_object``, (4, 4)) at rest."""

@@ -15,6 +15,10 @@ Rules (``closing.rule``):
     ``post_ratio`` (4/3) of the motor rate until it stalls at ``distal_torque``.
 ``independent``
     One motor per joint (Schunk SDH, parallel jaw): each closes until it stalls at its torque.
+``coupled``
+    Motors that each drive a set of joints at fixed ratios (Schunk SAH / DLR Hand II: the distal
+    joint geared 1:1 to the medial); a motor stalls as soon as one of its joints blocks or reaches
+    its limit. ``motors: [{name, joints: {joint: [ratio, torque]}}]``.
 """
 
 from graspq_core.errors import InputError
@@ -41,7 +45,18 @@ def _independent(params):
             for name, torque in params['joints'].items()]
 
 
-RULES = {'breakaway': _breakaway, 'independent': _independent}
+def _coupled(params):
+    motors = []
+    for motor in params['motors']:
+        joints = {name: (float(v[0]), float(v[1])) for name, v in motor['joints'].items()}
+        motors.append({'name': motor.get('name', next(iter(joints))), 'stages': [
+            {'drive': {n: r for n, (r, _) in joints.items()},
+             'torque': {n: t for n, (_, t) in joints.items()},
+             'hold': {}, 'next_when_blocked': None}]})
+    return motors
+
+
+RULES = {'breakaway': _breakaway, 'independent': _independent, 'coupled': _coupled}
 
 
 def build_motors(hand):

@@ -280,7 +280,7 @@ def score_predictor(predictor, table):
 
 def compare_classifiers(table, how='objects', features='QM', source='try', target='binary',
                         classifiers=zoo.CLASSIFIERS, grid='full', n_splits=10, test_size=0.2,
-                        seed=0, progress=None):
+                        seed=0, progress=None, gp_max_train=None):
     """Thesis-style comparison: each classifier tuned by grouped CV on the training split
     (``n_splits`` folds), then scored on the held-out test split.
 
@@ -291,6 +291,7 @@ def compare_classifiers(table, how='objects', features='QM', source='try', targe
     target : ``'binary'`` (success), ``'fragile'`` (Fragile vs homogeneous), ``'robust'``
       (Robust vs Futile on homogeneous groups) or ``'three'`` (3-class)
     progress : callable(name) or None, called before each classifier
+    gp_max_train : int or None, cap on the GP's training subsample (its cost is O(n^3))
 
     Returns
     -------
@@ -307,7 +308,8 @@ def compare_classifiers(table, how='objects', features='QM', source='try', targe
     for name in classifiers:
         if progress:
             progress(name)
-        model, info = zoo.tune(name, X[train], y_all[train], folds, grid, seed=seed)
+        model, info = zoo.tune(name, X[train], y_all[train], folds, grid, seed=seed,
+                               gp_max_train=gp_max_train)
         if not np.isfinite(info['cv_score']) and folds:
             cv = [np.mean(zoo.fit_quietly(zoo.clone_classifier(model), X[train][tr],
                                           y_all[train][tr]).predict(X[train][te])

@@ -82,7 +82,9 @@ def plot_confusion(confusion, labels, title, path):
     ax.imshow(m, cmap='Blues')
     for i in range(m.shape[0]):
         for j in range(m.shape[1]):
-            ax.text(j, i, int(m[i, j]), ha='center', va='center', fontsize=9)
+            dark = m[i, j] > 0.6 * max(m.max(), 1)
+            ax.text(j, i, int(m[i, j]), ha='center', va='center', fontsize=9,
+                    color='white' if dark else 'black')
     ax.set_xticks(range(len(labels)), labels, fontsize=7)
     ax.set_yticks(range(len(labels)), labels, fontsize=7)
     ax.set_xlabel('predicted')
@@ -141,7 +143,7 @@ def _signed(table, rule, source):
 
 def write_report(table, out_dir, model=None, split='objects', seed=0,
                  classifiers=zoo.CLASSIFIERS, ablation_classifiers=('knn', 'tree'),
-                 grid='small', n_splits=10, test_size=0.2, progress=True):
+                 grid='small', n_splits=10, test_size=0.2, progress=True, gp_max_train=400):
     """Write the report of a try table (and optionally a trained model) to ``out_dir``.
 
     Parameters
@@ -154,6 +156,7 @@ def write_report(table, out_dir, model=None, split='objects', seed=0,
     ablation_classifiers : classifiers of the signal-ablation table
     grid : hyper-parameter grid size for every search
     n_splits : CV folds on the training split (thesis: 10)
+    gp_max_train : int, the GP of the comparison tables is fitted on at most this many tries
 
     Returns
     -------
@@ -241,7 +244,8 @@ def write_report(table, out_dir, model=None, split='objects', seed=0,
         bar.set_postfix_str(f'compare {target}')
         rows = evaluation.compare_classifiers(table, split, 'QM', target=target,
                                               classifiers=classifiers, grid=grid,
-                                              n_splits=n_splits, test_size=test_size, seed=seed)
+                                              n_splits=n_splits, test_size=test_size, seed=seed,
+                                              gp_max_train=gp_max_train)
         results['comparison'][target] = rows
         if target == 'three':
             out = [[r['classifier'], f'{_fmt(r["cv_accuracy"])} ± {_fmt(r["cv_std"])}',
@@ -257,6 +261,8 @@ def write_report(table, out_dir, model=None, split='objects', seed=0,
                       'AUC', 'Brier', 'ECE', 'null error']
         md += [f'## Model comparison: {titles[target]}, signal QM', '',
                markdown_table(header, out), '']
+        if target == 'binary' and 'gp' in classifiers:
+            md += [f'(The GP is fitted on at most {gp_max_train} random training tries.)', '']
         bar.update()
 
     bar.set_postfix_str('ablation')

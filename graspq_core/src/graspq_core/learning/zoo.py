@@ -145,7 +145,7 @@ def fit_quietly(estimator, X, y):
         return estimator.fit(X, y)
 
 
-def tune(name, X, y, folds, grid='full', scoring='accuracy', seed=0):
+def tune(name, X, y, folds, grid='full', scoring='accuracy', seed=0, gp_max_train=None):
     """Search a classifier's grid by cross-validation and refit the best on all of ``X``.
 
     Parameters
@@ -155,6 +155,7 @@ def tune(name, X, y, folds, grid='full', scoring='accuracy', seed=0):
     folds : list of (train, test) index pairs (:func:`graspq_core.learning.splits.cv_folds`)
     grid : ``'full'``, ``'small'`` or ``'none'``
     scoring : sklearn scorer name
+    gp_max_train : int or None, training subsample cap of the GP (default :data:`GP_MAX_TRAIN`)
 
     Returns
     -------
@@ -164,6 +165,8 @@ def tune(name, X, y, folds, grid='full', scoring='accuracy', seed=0):
     """
     grid_values = param_grid(name, grid)
     pipeline = make_classifier(name, seed)
+    if name == 'gp' and gp_max_train:
+        pipeline.set_params(clf__max_train=int(gp_max_train))
     if not grid_values or not folds:
         return fit_quietly(pipeline, X, y), {'cv_score': float('nan'), 'cv_std': float('nan'),
                                               'params': {}}

@@ -86,6 +86,39 @@ def machine_ceiling(jobs, seconds=0.3):
     return serial / (time.perf_counter() - start)
 
 
+def _pool_cpu_seconds(jobs):
+    """CPU seconds used so far by the pool's workers (Linux /proc; NaN elsewhere)."""
+    pool = parallel._pool(jobs)
+    ticks = os.sysconf('SC_CLK_TCK') if hasattr(os, 'sysconf') else 100
+    total = 0.0
+    try:
+        for pid in list(pool._processes):
+            with open(f'/proc/{pid}/stat') as stat:
+                fields = stat.read().rsplit(')', 1)[1].split()
+            total += (int(fields[11]) + int(fields[12])) / ticks
+    except (OSError, AttributeError, IndexError, ValueError):
+        return float('nan')
+    return total
+
+
+def _cpu_profile(grasps, jobs):
+    """CPU seconds of one serial and one pooled evaluation (parent and workers apart).
+
+    CPU time barely depends on what else runs, so ``jobs * serial / (parent + workers)``, capped by
+    the parent's own time, projects the speedup on an otherwise idle machine.
+    """
+    start = time.process_time()
+    evaluate_batch(grasps, jobs=1)
+    serial = time.process_time() - start
+    workers = _pool_cpu_seconds(jobs)
+    start = time.process_time()
+    evaluate_batch(grasps, jobs=jobs)
+    parent = time.process_time() - start
+    workers = _pool_cpu_seconds(jobs) - workers
+    projected = serial / max((parent + workers) / jobs, parent)
+    return serial, parent, workers, projected
+
+
 def _best_of(repeats, func):
     best = np.inf
     for _ in range(repeats):
@@ -114,11 +147,14 @@ def _measure(n_contacts, count, jobs, repeats, rng):
             best[name] = min(best[name], _best_of(1, func))
         ceiling = max(ceiling, machine_ceiling(jobs))
     hull, fast, one, many = best['hull'], best['fast'], best['one'], best['many']
+    cpu_serial, cpu_parent, cpu_workers, projected = _cpu_profile(grasps, jobs)
     return {'contacts': n_contacts, 'grasps': count, 'hull_s': hull, 'hull_fast_s': fast,
             'one_core_s': one, 'all_cores_s': many,
             'hull_per_s': count / hull, 'one_core_per_s': count / one,
             'all_cores_per_s': count / many, 'ratio': one / hull, 'ratio_fast_hull': one / fast,
-            'speedup': one / many, 'machine_ceiling': ceiling}
+            'speedup': one / many, 'machine_ceiling': ceiling, 'cpu_serial_s': cpu_serial,
+            'cpu_parent_s': cpu_parent, 'cpu_workers_s': cpu_workers,
+            'projected_idle_speedup': projected}
 
 
 def run(args):
@@ -145,17 +181,20 @@ def run(args):
         return 0 if ok else 1
     print(f'graspq bench metrics: {jobs} cores, 1-min load average {load:.2f} at the end')
     print(f'{"contacts":>8} {"grasps":>7} {"hull/s":>8} {"1 core/s":>9} {"all/s":>8} '
-          f'{"ratio":>6} {"vs Q0":>6} {"speedup":>8} {"ceiling":>8}')
+          f'{"ratio":>6} {"vs Q0":>6} {"speedup":>8} {"ceiling":>8} {"idle*":>6}')
     for r in rows:
         print(f'{r["contacts"]:>8} {r["grasps"]:>7} {r["hull_per_s"]:>8.0f} '
               f'{r["one_core_per_s"]:>9.0f} {r["all_cores_per_s"]:>8.0f} {r["ratio"]:>6.3f} '
-              f'{r["ratio_fast_hull"]:>6.3f} {r["speedup"]:>7.2f}x {r["machine_ceiling"]:>7.2f}x')
+              f'{r["ratio_fast_hull"]:>6.3f} {r["speedup"]:>7.2f}x {r["machine_ceiling"]:>7.2f}x '
+              f'{r["projected_idle_speedup"]:>5.2f}x')
     print(f'ratio = one-core ten-metric time / bare scipy ConvexHull (default options) time, '
           f'target <= {RATIO_TARGET};')
     print(f'vs Q0 = the same against a bare ConvexHull with the options graspq uses '
           f'({FAST_OPTIONS!r});')
     print(f'speedup = one core / all cores with a warm pool, target >= {SPEEDUP_TARGET}; '
           f'ceiling = the speedup of a pure-Python loop on the same pool right after, i.e. what '
-          f'the other processes on the machine leave')
+          f'the other processes on the machine leave;')
+    print('idle* = projected from CPU seconds (serial vs parent + workers), not measured: '
+          'the speedup an otherwise idle machine would give')
     print('targets met' if ok else 'targets NOT met')
     return 0 if ok else 1

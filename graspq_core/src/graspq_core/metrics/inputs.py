@@ -5,6 +5,7 @@ Everything the metrics read goes through :func:`check_grasp` (Python arrays) or
 themselves can assume finite, well-shaped, unit-normal input.
 """
 
+import dataclasses
 from dataclasses import dataclass
 import math
 import numbers
@@ -17,6 +18,7 @@ from graspq_core.types import Joint
 #: Joint types the hand Jacobian understands (``continuous`` is a revolute joint without limits).
 REVOLUTE_TYPES = ('revolute', 'continuous')
 PRISMATIC_TYPES = ('prismatic',)
+_JOINT_TYPES = frozenset(REVOLUTE_TYPES + PRISMATIC_TYPES)
 
 # A normal shorter than this (relative to 1) is treated as having no direction at all.
 _MIN_NORMAL = 1e-12
@@ -37,6 +39,7 @@ class GraspInput:
     area_max, volume_max : float > 0 or None
     friction : float >= 0, Coulomb mu
     cone_edges : int >= 3, edges of each linearised friction cone
+    checked : bool, whether :func:`validate` has run (values finite, normals and axes unit)
     """
 
     points: np.ndarray
@@ -54,6 +57,7 @@ class GraspInput:
     volume_max: float = None
     friction: float = 0.4
     cone_edges: int = 8
+    checked: bool = False
 
     @property
     def n_contacts(self):
@@ -62,22 +66,6 @@ class GraspInput:
     @property
     def n_joints(self):
         return 0 if self.joint_origin is None else len(self.joint_origin)
-
-
-def _vectors(value, name, count=None):
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(f'{name} must be numbers') from None
-    if count is None:
-        if arr.ndim != 2 or arr.shape[1] != 3:
-            raise InputError(f'{name} must have shape (n, 3), got {arr.shape}')
-    elif arr.shape != (count, 3):
-        raise InputError(f'{name} must have shape ({count}, 3), got {arr.shape}')
-    if not np.isfinite(arr).all():
-        bad = int(np.argwhere(~np.isfinite(arr))[0, 0])
-        raise InputError(f'{name}[{bad}] is not finite')
-    return arr
 
 
 def _vector3(value, name):
@@ -107,11 +95,16 @@ def _number(value, name, positive=False, minimum=None, optional=False):
     return value
 
 
-def _unit_rows(arr, name):
+def _unit_rows(arr, label):
     norms = np.sqrt(np.einsum('ij,ij->i', arr, arr))
     if norms.min() <= _MIN_NORMAL:
-        raise InputError(f'{name}[{int(np.argmin(norms))}] has zero length')
+        raise InputError(label(int(np.argmin(norms))) + ' has zero length')
     return arr / norms[:, None]
+
+
+def _finite_rows(arr, label):
+    if not np.isfinite(arr).all():
+        raise InputError(label(int(np.argwhere(~np.isfinite(arr))[0, 0])) + ' is not finite')
 
 
 def check_grasp(points, normals, center, distance_max, joints=None, contact_joints=None,
@@ -143,20 +136,79 @@ def check_grasp(points, normals, center, distance_max, joints=None, contact_join
     -------
     GraspInput
     """
-    points = _vectors(points, 'points')
+    return validate(extract(points, normals, center, distance_max, joints, contact_joints,
+                            area_max, volume_max, friction, cone_edges))
+
+
+def extract(points, normals, center, distance_max, joints=None, contact_joints=None,
+            area_max=None, volume_max=None, friction=0.4, cone_edges=8):
+    """The arrays of a grasp with shapes, types and indices checked, values not yet.
+
+    This is the cheap half of :func:`check_grasp` (the batch pool does it in the parent and
+    :func:`validate` in the workers). Same parameters as :func:`check_grasp`.
+
+    Returns
+    -------
+    GraspInput with ``checked`` False
+    """
+    points = _array(points, 'points')
+    if points.ndim != 2 or points.shape[1] != 3:
+        raise InputError(f'points must have shape (n, 3), got {points.shape}')
     if len(points) == 0:
         raise InputError('a grasp needs at least one contact')
-    normals = _unit_rows(_vectors(normals, 'normals', len(points)), 'normals')
-    center = _vector3(center, 'center')
-    distance_max = _number(distance_max, 'distance_max', positive=True)
-    grasp = GraspInput(points, normals, center, distance_max,
+    normals = _array(normals, 'normals')
+    if normals.shape != points.shape:
+        raise InputError(f'normals must have shape ({len(points)}, 3), got {normals.shape}')
+    center = _array(center, 'center')
+    if center.shape != (3,):
+        raise InputError(f'center must be 3 numbers, got shape {center.shape}')
+    grasp = GraspInput(points, normals, center,
+                       _number(distance_max, 'distance_max', positive=True),
                        area_max=_number(area_max, 'area_max', positive=True, optional=True),
                        volume_max=_number(volume_max, 'volume_max', positive=True, optional=True),
                        friction=_number(friction, 'friction', minimum=0.0),
                        cone_edges=_cone_edges(cone_edges))
     if joints:
-        _pack_joints(grasp, joints, contact_joints)
+        _extract_joints(grasp, joints, contact_joints)
     return grasp
+
+
+def validate(grasp):
+    """Finish checking an :func:`extract` ed grasp: finite values, non-zero normals and axes,
+    lower < upper. Normalises the normals and axes.
+
+    Returns
+    -------
+    GraspInput with ``checked`` True (a new object; the input is not modified)
+    """
+    if grasp.checked:
+        return grasp
+    _finite_rows(grasp.points, lambda i: f'points[{i}]')
+    _finite_rows(grasp.normals, lambda i: f'normals[{i}]')
+    _finite_rows(grasp.center[None], lambda i: 'center')
+    out = dataclasses.replace(grasp, normals=_unit_rows(grasp.normals, lambda i: f'normals[{i}]'),
+                              checked=True)
+    if grasp.n_joints:
+        _finite_rows(grasp.joint_origin, lambda j: f'joints[{j}].origin')
+        _finite_rows(grasp.joint_axis, lambda j: f'joints[{j}].axis')
+        limits = np.stack([grasp.joint_position, grasp.joint_lower, grasp.joint_upper], axis=1)
+        if not np.isfinite(limits).all():
+            j, k = np.argwhere(~np.isfinite(limits))[0]
+            raise InputError(f'joints[{j}].{("position", "lower", "upper")[k]} is not finite')
+        wrong = np.flatnonzero(~(grasp.joint_lower < grasp.joint_upper))
+        if wrong.size:
+            j = int(wrong[0])
+            raise InputError(f'joints[{j}]: lower ({grasp.joint_lower[j]:g}) must be below '
+                             f'upper ({grasp.joint_upper[j]:g})')
+        out.joint_axis = _unit_rows(grasp.joint_axis, lambda j: f'joints[{j}].axis')
+    return out
+
+
+def _array(value, name):
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f'{name} must be numbers') from None
 
 
 def _cone_edges(value):
@@ -170,61 +222,51 @@ def _cone_edges(value):
     return int(value)
 
 
-def _pack_joints(grasp, joints, contact_joints):
+def _extract_joints(grasp, joints, contact_joints):
     n_q = len(joints)
-    joints = [_joint_from_dict(j, f'joints[{i}]') if isinstance(j, dict) else j
+    joints = [_joint_from_dict(j, f'joints[{i}]') if type(j) is dict else j
               for i, j in enumerate(joints)]
-    revolute = np.empty(n_q, dtype=bool)
-    for j, joint in enumerate(joints):
-        if joint.type in REVOLUTE_TYPES:
-            revolute[j] = True
-        elif joint.type in PRISMATIC_TYPES:
-            revolute[j] = False
-        else:
-            raise InputError(f'joints[{j}].type must be revolute, continuous or prismatic, '
-                             f'got {joint.type!r}')
-    # One array per field, checked at once; the slow per-joint path only names the culprit.
+    types = [j.type for j in joints]
+    if not set(types) <= _JOINT_TYPES:
+        j = next(i for i, t in enumerate(types) if t not in _JOINT_TYPES)
+        raise InputError(f'joints[{j}].type must be revolute, continuous or prismatic, '
+                         f'got {types[j]!r}')
+    # One array per field; the slow per-joint path below only names the culprit.
     try:
         origin = np.array([j.origin for j in joints], dtype=float)
         axis = np.array([j.axis for j in joints], dtype=float)
         limits = np.array([(j.position, j.lower, j.upper) for j in joints], dtype=float)
-        ok = (origin.shape == (n_q, 3) and axis.shape == (n_q, 3)
-              and np.isfinite(origin).all() and np.isfinite(axis).all()
-              and np.isfinite(limits).all())
+        ok = origin.shape == (n_q, 3) and axis.shape == (n_q, 3)
     except (TypeError, ValueError):
         ok = False
     if not ok:
         for j, joint in enumerate(joints):
-            label = f'joints[{j}]'
-            _vector3(joint.origin, f'{label}.origin')
-            _vector3(joint.axis, f'{label}.axis')
+            _vector3(joint.origin, f'joints[{j}].origin')
+            _vector3(joint.axis, f'joints[{j}].axis')
             for key in ('position', 'lower', 'upper'):
-                _number(getattr(joint, key), f'{label}.{key}')
+                _number(getattr(joint, key), f'joints[{j}].{key}')
         raise InputError('joints are malformed')
-    wrong = np.flatnonzero(~(limits[:, 1] < limits[:, 2]))
-    if wrong.size:
-        j = int(wrong[0])
-        raise InputError(f'joints[{j}]: lower ({limits[j, 1]:g}) must be below upper '
-                         f'({limits[j, 2]:g})')
     grasp.joint_origin = origin
-    grasp.joint_axis = _unit_rows(axis, 'joints.axis')
-    grasp.joint_revolute = revolute
+    grasp.joint_axis = axis
+    grasp.joint_revolute = np.array([t in REVOLUTE_TYPES for t in types], dtype=bool)
     grasp.joint_position, grasp.joint_lower, grasp.joint_upper = limits.T.copy()
     if contact_joints is None:
         return
     if len(contact_joints) != grasp.n_contacts:
         raise InputError(f'contact_joints must have one entry per contact '
                          f'({grasp.n_contacts}), got {len(contact_joints)}')
-    mask = np.zeros((grasp.n_contacts, n_q), dtype=bool)
+    rows, cols = [], []
     for i, indices in enumerate(contact_joints):
-        indices = list(indices or ())
-        for j in indices:
+        for j in indices or ():
             # type() first: the abstract-class check is slow and plain ints are the norm.
             if not (type(j) is int or (isinstance(j, numbers.Integral)
                                        and not isinstance(j, bool))) or not 0 <= j < n_q:
                 raise InputError(f'contacts[{i}].joints: {j!r} is not a joint index '
                                  f'(0..{n_q - 1})')
-        mask[i, indices] = True
+            rows.append(i)
+            cols.append(j)
+    mask = np.zeros((grasp.n_contacts, n_q), dtype=bool)
+    mask[rows, cols] = True
     grasp.contact_joints = mask
 
 
@@ -297,14 +339,15 @@ _KEYWORDS = ('points', 'normals', 'center', 'distance_max', 'joints', 'contact_j
              'area_max', 'volume_max', 'friction', 'cone_edges')
 
 
-def as_grasp_input(item):
+def as_grasp_input(item, check=True):
     """Turn one batch item into a :class:`GraspInput`.
 
-    ``item`` is a :class:`GraspInput` (used as is), a JSON-form dict (has ``"contacts"``) or a
-    dict of :func:`check_grasp` keyword arguments (has ``"points"``).
+    ``item`` is a :class:`GraspInput`, a JSON-form dict (has ``"contacts"``) or a dict of
+    :func:`check_grasp` keyword arguments (has ``"points"``). With ``check=False`` a keyword dict
+    is only :func:`extract` ed (the rest of the checks is left to :func:`validate`).
     """
     if isinstance(item, GraspInput):
-        return item
+        return validate(item) if check else item
     if isinstance(item, dict):
         if 'contacts' in item:
             return grasp_from_json(item)
@@ -315,5 +358,5 @@ def as_grasp_input(item):
             missing = {'points', 'normals', 'center', 'distance_max'} - set(item)
             if missing:
                 raise InputError(f'grasp is missing {", ".join(sorted(missing))}')
-            return check_grasp(**item)
+            return check_grasp(**item) if check else extract(**item)
     raise InputError('a grasp must be a JSON object with "contacts" (or a dict with "points")')

@@ -1,12 +1,14 @@
 """Spreading a metrics batch over a process pool.
 
-Pickling numpy arrays one by one costs more than evaluating a small grasp, so the parent checks
-each chunk and packs its grasps into a handful of concatenated arrays (JSON-form dicts, cheap to
-pickle, are checked by the workers instead). Chunks are submitted as soon as they are packed, so
-the parent's checking overlaps the workers' evaluation. The pool uses ``spawn`` (workers must not
-inherit the threads or pybullet clients of the caller) and is kept for later batches; a script
-that calls :func:`evaluate_batch` at import time (no ``if __name__ == '__main__'`` guard) cannot
-start spawn workers, and then the batch runs in the calling process with a warning.
+Pickling numpy arrays one by one costs more than evaluating a small grasp, so the parent packs the
+grasps of each chunk into a handful of concatenated arrays (JSON-form dicts, cheap to pickle, go
+as they are). The parent runs only the cheap half of the checks (shapes, types, indices); the
+workers finish them (finite values, non-zero normals and axes, limits). Chunks are submitted as
+soon as they are packed, so the parent's work overlaps the workers'. The pool uses ``spawn``
+(workers must not inherit the threads or pybullet clients of the caller) and is kept for later
+batches; a script that calls :func:`evaluate_batch` at import time (no
+``if __name__ == '__main__'`` guard) cannot start spawn workers, and then the batch runs in the
+calling process with a warning.
 """
 
 from concurrent.futures import ProcessPoolExecutor
@@ -114,7 +116,7 @@ def _prepare(items, start):
             raw_idx.append(i)
             continue
         try:
-            checked.append(as_grasp_input(item))
+            checked.append(as_grasp_input(item, check=False))    # the workers validate
             checked_idx.append(i)
         except InputError as exc:
             errors.append((i, str(exc)))

@@ -1,0 +1,60 @@
+"""``graspq campaign``: executed tries over many objects and hands -> bags + one dataset."""
+
+import json
+import sys
+
+from graspq_core.errors import InputError
+
+
+def _split(text):
+    return [v.strip() for v in (text or '').split(',') if v.strip()]
+
+
+def _run(args):
+    from graspq_core.execution.campaigns import run_campaigns
+    from graspq_core.execution.clusters import StopRule
+    from graspq_core.objects import list_objects
+    objects = _split(args.objects)
+    if objects == ['all']:
+        objects = [o['id'] if isinstance(o, dict) else getattr(o, 'id', o) for o in list_objects()]
+    variants = _split(args.weights)
+    if set(variants) - {'light', 'heavy'} or not variants:
+        raise InputError(f'--weights takes light and/or heavy, got {args.weights!r}')
+    summary = run_campaigns(objects, _split(args.hands), args.out, per_object=args.per_object,
+                            orientations=args.orientations, variants=variants,
+                            generate=args.generate, selection=args.select,
+                            rule=StopRule.parse(args.tries), seed=args.seed, jobs=args.jobs,
+                            record_stream=args.stream, mass=args.mass, density=args.density,
+                            progress=not args.json or sys.stderr.isatty())
+    if args.json:
+        print(json.dumps(summary, default=float))
+    else:
+        print(f"{summary['tries']} tries over {len(summary['objects'])} objects x "
+              f"{len(summary['hands'])} hands: {summary['scores']}; "
+              f"{summary['elapsed_s']:.0f} s; dataset {summary['table']}")
+    return 0
+
+
+def register(subparsers):
+    p = subparsers.add_parser(
+        'campaign', help='executed tries over many objects and hands (bags + one dataset)',
+        description='For every object and hand: generate candidates, close them, select some, '
+                    'run the lift protocol 3-5 times per candidate, gravity vector and weight; '
+                    'write a bag and try table per run and one merged OUT/tries.csv.')
+    p.add_argument('--objects', required=True, help="comma-separated ids or mesh paths, or 'all'")
+    p.add_argument('--hands', required=True, help='comma-separated hand names')
+    p.add_argument('--out', required=True, help='output folder')
+    p.add_argument('--per-object', type=int, default=8, help='candidates per object and hand')
+    p.add_argument('--orientations', type=int, default=2, help='gravity vectors per candidate')
+    p.add_argument('--weights', default='light,heavy', help='object variants')
+    p.add_argument('--generate', type=int, default=200, help='candidates generated per run')
+    p.add_argument('--select', choices=('random', 'best', 'stratified'), default='stratified')
+    p.add_argument('--tries', default='3-5', help='valid tries per cluster, MIN-MAX')
+    p.add_argument('--seed', type=int, default=0)
+    p.add_argument('--jobs', type=int, help='worker processes (default: all cores)')
+    p.add_argument('--mass', type=float, help='kg, for mesh paths')
+    p.add_argument('--density', type=float, help='kg/m^3, for mesh paths')
+    p.add_argument('--stream', action='store_true',
+                   help='record pose and joint streams in the bags (bigger bags)')
+    p.add_argument('--json', action='store_true', help='print a JSON summary')
+    p.set_defaults(func=_run)

@@ -1,0 +1,60 @@
+"""Multi-object, multi-hand campaigns: the data behind the success predictor (thesis 5.5).
+
+One :func:`~graspq_core.execution.campaign.run_campaign` per object and hand, each with its own
+bag and try table under ``out/runs/<object>__<hand>/``, then one merged dataset
+``out/tries.csv``. Resumable: finished clusters are skipped when the command is run again.
+"""
+
+import os
+import time
+
+from graspq_core.errors import InputError
+
+
+def run_campaigns(objects, hands, out, per_object=8, orientations=2, variants=('light', 'heavy'),
+                  generate=200, selection='stratified', rule=None, seed=0, jobs=None,
+                  record_stream=False, mass=None, density=None, progress=True):
+    """Execute candidates of every object with every hand; returns a summary dict.
+
+    Parameters
+    ----------
+    objects : list of str, built-in ids or mesh paths (paths need ``mass`` or ``density``)
+    hands : list of str
+    out : str, output folder
+    per_object : int, candidates executed per object and hand
+    orientations : int, stable poses (gravity vectors) per candidate
+    variants : tuple of 'light' / 'heavy' (ignored for meshes given a mass or density)
+    """
+    from graspq_core.datasets_io import read_tries_csv, write_tries_csv
+    from graspq_core.execution.campaign import CampaignSpec, run_campaign
+    from graspq_core.execution.clusters import StopRule
+    if not objects or not hands:
+        raise InputError('give at least one object and one hand')
+    start = time.perf_counter()
+    runs, rows = [], []
+    for object_id in objects:
+        spec = {'name': object_id}
+        if os.path.sep in object_id or os.path.isfile(object_id):
+            if mass is None and density is None:
+                raise InputError(f'{object_id}: a mesh path needs --mass or --density')
+            spec.update({k: v for k, v in (('mass', mass), ('density', density)) if v})
+        for hand in hands:
+            name = f'{os.path.splitext(os.path.basename(object_id))[0]}__{hand}'
+            run_dir = os.path.join(out, 'runs', name)
+            summary = run_campaign(CampaignSpec(
+                object_spec=spec, hand=hand, top=per_object, generate=generate,
+                selection=selection, orientations=orientations, variants=tuple(variants),
+                rule=rule or StopRule(), seed=seed, bag=os.path.join(run_dir, 'bag'),
+                out_dir=run_dir, jobs=jobs, record_stream=record_stream), progress=progress)
+            runs.append({'object': object_id, 'hand': hand, **{
+                k: summary[k] for k in ('tries', 'scores', 'cluster_labels', 'elapsed_s')}})
+            if os.path.isfile(summary['table']):
+                rows.extend(read_tries_csv(summary['table']))
+    table = os.path.join(out, 'tries.csv')
+    write_tries_csv(rows, table)
+    scores = {}
+    for r in rows:
+        scores[r['score']] = scores.get(r['score'], 0) + 1
+    return {'objects': list(objects), 'hands': list(hands), 'tries': len(rows),
+            'scores': scores, 'table': os.path.abspath(table), 'runs': runs,
+            'elapsed_s': time.perf_counter() - start}

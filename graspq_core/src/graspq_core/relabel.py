@@ -1,0 +1,196 @@
+"""Offline relabelling of recorded tries: new metrics, new clusters, new labels, new predictions.
+
+From a bag of executed tries (``/graspq/experiments``): recompute the ten metrics of every try
+from its recorded contacts with new parameters (friction, cone edges), with the hand's joint
+geometry rebuilt by forward kinematics from the recorded hand pose and joint values; re-cluster
+(cluster = candidate + gravity vector + variant; group = candidate); relabel binary scores into
+Robust / Fragile / Futile; re-predict with a model; write a new bag and a try table. The input bag
+is only read.
+"""
+
+import dataclasses
+import os
+import threading
+
+import numpy as np
+import pybullet as pb
+
+from graspq_core.errors import InputError
+
+_LOCAL = threading.local()
+
+
+def _hand_body(hand):
+    """A pybullet body of ``hand`` in this thread's DIRECT client (made once)."""
+    from graspq_core.hands.bullet import HandBody
+    cache = getattr(_LOCAL, 'bodies', None)
+    if cache is None or not pb.isConnected(_LOCAL.client):
+        _LOCAL.client = pb.connect(pb.DIRECT)
+        cache = _LOCAL.bodies = {}
+    if hand.name not in cache:
+        cache[hand.name] = HandBody(hand, _LOCAL.client)
+    return cache[hand.name]
+
+
+def joints_in_object_frame(hand, record):
+    """The hand's joints (types.Joint, object frame) at the recorded closure of a try.
+
+    The hand base pose in the object frame is true_object_pose^-1 * hand_pose (both recorded in
+    the world frame).
+    """
+    body = _hand_body(hand)
+    object_from_hand = record.true_object_pose.inverse('object').compose(record.hand_pose) \
+        if record.true_object_pose.frame_id == record.hand_pose.frame_id else None
+    if object_from_hand is None:
+        raise InputError(f'try {record.try_id}: hand and object poses are in different frames')
+    body.place(object_from_hand.position, object_from_hand.quaternion)
+    names = list(record.joint_names)
+    positions = list(record.joint_positions if record.joint_positions is not None else [])
+    if len(names) != len(positions):
+        raise InputError(f'try {record.try_id}: joint names and positions differ in length')
+    body.reset(dict(zip(names, positions)))
+    joints, _ = hand.joint_data(body.body, body.client, body.index)
+    return joints
+
+
+def recompute_metrics(record, friction=0.4, cone_edges=8, pipeline=None, normalizer=None):
+    """A copy of ``record`` with its metrics recomputed from its recorded contacts.
+
+    Parameters
+    ----------
+    record : types.ExperimentalGrasp (contacts in the object frame, joints as indices into
+        ``record.joint_names``)
+    friction : float > 0, Coulomb coefficient; cone_edges : int >= 3
+    pipeline : pipeline.GraspPipeline or None, for cached objects and hands
+    """
+    from graspq_core.metrics import evaluate_grasp
+    from graspq_core.pipeline import GraspPipeline
+    if not friction > 0:
+        raise InputError(f'friction must be > 0, got {friction}')
+    pipeline = pipeline or _default_pipeline()
+    obj = pipeline.object(record.object_id, record.variant if record.variant in
+                          ('light', 'heavy') else None)
+    hand = pipeline.hand(record.hand)
+    out = dataclasses.replace(record, metrics={}, metrics_normalized={}, force_closure=False)
+    if not record.contacts:
+        out.metrics = {n: float('nan') for n in _names()}
+        out.metrics_normalized = dict(out.metrics)
+        return out
+    joints = joints_in_object_frame(hand, record)
+    by_name = {j.name: i for i, j in enumerate(joints)}
+    contact_joints = []
+    for c in record.contacts:
+        chain = []
+        for j in c.joints or ():
+            name = record.joint_names[j] if isinstance(j, (int, np.integer)) else str(j)
+            if name in by_name:
+                chain.append(by_name[name])
+        contact_joints.append(tuple(chain))
+    result = evaluate_grasp(np.array([c.point for c in record.contacts], float),
+                            np.array([c.normal for c in record.contacts], float),
+                            np.asarray(obj.center, float), float(obj.distance_max),
+                            joints=joints, contact_joints=contact_joints,
+                            area_max=hand.area_max, volume_max=hand.volume_max,
+                            friction=friction, cone_edges=cone_edges)
+    out.metrics, out.metrics_normalized = result.raw, result.normalized
+    out.force_closure = bool(result.force_closure)
+    out.normalization_id = record.normalization_id or 'thesis_p10_p90'
+    del GraspPipeline
+    return out
+
+
+def _names():
+    from graspq_core.metrics import METRIC_NAMES
+    return METRIC_NAMES
+
+
+def _default_pipeline():
+    from graspq_core.pipeline import GraspPipeline
+    if getattr(_LOCAL, 'pipeline', None) is None:
+        _LOCAL.pipeline = GraspPipeline()
+    return _LOCAL.pipeline
+
+
+def relabel_bag(bag, out_bag, model=None, friction=0.4, cone_edges=8, table=None, progress=True):
+    """Relabel every try of ``bag`` into a new bag ``out_bag`` and a try table.
+
+    Parameters
+    ----------
+    bag, out_bag : paths (``out_bag`` must not exist; ``bag`` is not modified)
+    model : str or None, model directory for the predictions (None = no predictions)
+    table : path of the try table to write (default ``<out_bag>/../<name>_tries.csv``)
+
+    Returns
+    -------
+    summary : dict (counts, labels before / after, changed scores, paths)
+    """
+    import sys
+
+    from tqdm import tqdm
+
+    from graspq_core.bags import BagWriter, read_tries
+    from graspq_core.datasets_io import try_row, write_tries_csv
+    if os.path.abspath(bag) == os.path.abspath(out_bag):
+        raise InputError('the output bag must differ from the input bag (it is never modified)')
+    if os.path.exists(out_bag):
+        raise InputError(f'{out_bag} already exists')
+    records = read_tries(bag)
+    if not records:
+        raise InputError(f'{bag}: no tries on /graspq/experiments')
+    old_clusters = _labels_by(records, 'cluster_id')
+    pipeline = _default_pipeline()
+    new = [recompute_metrics(r, friction, cone_edges, pipeline)
+           for r in tqdm(records, desc='relabel', unit='try', file=sys.stderr,
+                         disable=None if progress else True)]
+    # Re-cluster from the recorded conditions (the ids may have been written by another scheme).
+    for r in new:
+        r.cluster_id = f'{r.candidate_id}/o{int(r.orientation_id)}/{r.variant}'
+        r.group_id = r.candidate_id
+    clusters, groups = _labels_by(new, 'cluster_id'), _labels_by(new, 'group_id')
+    predictions = [None] * len(new)
+    if model:
+        from graspq_core.learning import load_model
+        predictor = load_model(model)
+        rows = [{**r.metrics, 'force_closure': r.force_closure, 'object_mass': r.object_mass,
+                 'object_volume': r.object_volume, 'gravity_x': r.gravity[0],
+                 'gravity_y': r.gravity[1], 'gravity_z': r.gravity[2]} for r in new]
+        from graspq_core.pipeline import GraspPipeline
+        predictions = GraspPipeline.predict(predictor, rows)
+    os.makedirs(os.path.dirname(os.path.abspath(out_bag)), exist_ok=True)
+    with BagWriter(out_bag) as writer:
+        for r in new:
+            writer.write_try(r)
+    rows = []
+    for r, p in zip(new, predictions):
+        row = try_row(r, cluster_label=clusters.get(r.cluster_id, ''),
+                      group_label=groups.get(r.group_id, ''))
+        if p:
+            row.update({'predicted_class': p['class'],
+                        'predicted_success': p['success_probability']})
+        rows.append(row)
+    table = table or os.path.join(os.path.abspath(out_bag) + '_tries.csv')
+    write_tries_csv(rows, table)
+    changed_fc = sum(a.force_closure != b.force_closure for a, b in zip(records, new))
+    return {
+        'tries': len(new), 'bag': os.path.abspath(out_bag), 'table': os.path.abspath(table),
+        'friction': friction, 'cone_edges': cone_edges, 'model': model or '',
+        'clusters': len(clusters), 'groups': len(groups),
+        'cluster_labels_before': _count(old_clusters.values()),
+        'cluster_labels_after': _count(clusters.values()),
+        'group_labels': _count(groups.values()),
+        'force_closure_changed': changed_fc,
+        'predicted': _count(p['class'] for p in predictions if p) if model else {},
+    }
+
+
+def _labels_by(records, key):
+    """dict key value -> Robust / Fragile / Futile label of the records sharing it."""
+    from graspq_core.datasets_io import rff_labels
+    return dict(zip((getattr(r, key) for r in records), rff_labels(records, key)))
+
+
+def _count(values):
+    out = {}
+    for v in values:
+        out[v or 'UNLABELED'] = out.get(v or 'UNLABELED', 0) + 1
+    return out
