@@ -25,7 +25,10 @@ def test_train_score_report(syn_dirs, tmp_path, capsys):
     out = str(tmp_path / 'rep')
     assert main(['report', '--data', syn_dirs[0], '--model', model, '--out', out, '--grid', 'none',
                  '--folds', '3', '--classifiers', 'tree,naive_bayes']) == 0
-    assert 'SYNTHETIC' in open(os.path.join(out, 'report.md')).read()
+    text = open(os.path.join(out, 'report.md')).read()
+    assert 'SYNTHETIC' in text
+    # the report reuses the model's split (seed 2), so no test object was seen in training
+    assert 'shares no object with this test split' in text
 
 
 def test_cli_errors(syn_dirs, tmp_path, capsys):

@@ -39,7 +39,8 @@ def test_inputs_dict_array_dataframe(fitted_predictor, syn_table):
     a = fitted_predictor.predict_proba(as_dict)
     b = fitted_predictor.predict_proba(as_array)
     c = fitted_predictor.predict_proba(syn_table.iloc[:1])
-    assert a.shape == (1, 3) and np.allclose(a, b) and np.allclose(a, c)
+    d = fitted_predictor.predict_proba(syn_table.iloc[0])  # one row as a Series
+    assert a.shape == (1, 3) and np.allclose(a, b) and np.allclose(a, c) and np.allclose(a, d)
     out = fitted_predictor.predict_grasps([as_dict, dict(as_dict, QD2=None)])
     assert out[0]['label'] in CLASSES
     assert sum(out[1]['probabilities'].values()) == pytest.approx(1.0)
@@ -77,7 +78,9 @@ def test_candidate_source_and_context_signal(syn_table):
     p = GraspSuccessPredictor(classifier='naive_bayes', features='QMOG', source='candidate',
                               grid='none', n_splits=3).fit(sub)
     assert len(p.features_) == 12
-    assert p.predict_proba(sub).shape == (len(sub), 3)  # reads cand_* columns
+    from_table = p.predict_proba(sub)  # a try table: reads the cand_* columns
+    assert from_table.shape == (len(sub), 3)
+    assert np.allclose(from_table, p.predict_proba(p.table_matrix(sub)))
     assert p.model_info_['binary']['classifier'] == 'naive_bayes'
 
 

@@ -58,3 +58,30 @@ def register(subparsers):
                    help='record pose and joint streams in the bags (bigger bags)')
     p.add_argument('--json', action='store_true', help='print a JSON summary')
     p.set_defaults(func=_run)
+    register_physics(subparsers)
+
+
+def _physics(args):
+    from graspq_core.execution.physics_metric import annotate
+    objects = _split(args.objects) or None
+    summary = annotate(args.data, n=args.n, objects=objects, seed=args.seed, jobs=args.jobs,
+                       progress=not args.json or sys.stderr.isatty())
+    print(json.dumps(summary) if args.json else
+          f"physics metric for {summary['candidates']} candidates (N = {summary['n']}): "
+          f"{summary['seconds_per_candidate']:.2f} s per candidate; wrote {summary['table']}")
+    return 0
+
+
+def register_physics(subparsers):
+    p = subparsers.add_parser(
+        'physics', help='physics-metric baseline: success rate of N perturbed simulations',
+        description='Add physics_success_rate / physics_seconds to a campaign dataset: per '
+                    'candidate, the success rate of N perturbed dynamic simulations of the lift '
+                    'protocol (Kappler et al. 2015 style baseline).')
+    p.add_argument('--data', required=True, help='campaign folder (with tries.csv and runs/)')
+    p.add_argument('--n', type=int, default=30, help='simulations per candidate (default 30)')
+    p.add_argument('--objects', help='only these objects (e.g. the held-out test objects)')
+    p.add_argument('--seed', type=int, default=0)
+    p.add_argument('--jobs', type=int)
+    p.add_argument('--json', action='store_true')
+    p.set_defaults(func=_physics)

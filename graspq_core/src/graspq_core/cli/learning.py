@@ -11,6 +11,9 @@ def _train(args):
     from graspq_core.learning import datasets, splits
     from graspq_core.learning.persistence import save_model
     from graspq_core.learning.predictor import GraspSuccessPredictor
+    from graspq_core.errors import InputError
+    if args.folds < 2:
+        raise InputError(f'--folds must be at least 2, got {args.folds}')
     table = datasets.load_tries(args.data)
     train_idx, test_idx = splits.train_test_indices(table, args.split, args.test_size, args.seed,
                                                     test_hand=args.test_hand)
@@ -81,12 +84,16 @@ def _report(args):
     from graspq_core.errors import InputError
     table = datasets.load_tries(args.data)
     model = load_model(args.model) if args.model else None
+    card_split = (getattr(model, 'card_', None) or {}).get('split') or {}
+    # by default, hold out what the model's own evaluation held out
+    split = args.split or card_split.get('how') or 'objects'
+    seed = args.seed if args.seed is not None else card_split.get('seed', 0)
     classifiers = tuple(args.classifiers.split(',')) if args.classifiers else zoo.CLASSIFIERS
     for name in classifiers:
         if name not in zoo.CLASSIFIERS:
             raise InputError(f'unknown classifier {name!r}; '
                              f'choose from {", ".join(zoo.CLASSIFIERS)}')
-    results = write_report(table, args.out, model=model, split=args.split, seed=args.seed,
+    results = write_report(table, args.out, model=model, split=split, seed=seed,
                            classifiers=classifiers, grid=args.grid, n_splits=args.folds)
     if args.json:
         from graspq_core.learning.persistence import _clean
@@ -131,8 +138,9 @@ def register(subparsers):
     p.add_argument('--data', nargs='+', required=True, metavar='DIR')
     p.add_argument('--model', default=None, metavar='MODEL')
     p.add_argument('--out', required=True, metavar='DIR', help='report directory')
-    p.add_argument('--split', choices=SPLITS, default='objects')
-    p.add_argument('--seed', type=int, default=0)
+    p.add_argument('--split', choices=SPLITS, default=None,
+                   help="what the test split holds out (default: the model's, else objects)")
+    p.add_argument('--seed', type=int, default=None, help="default: the model's, else 0")
     p.add_argument('--grid', default='small', choices=('full', 'small', 'none'),
                    help='hyper-parameter grid of every search (default small)')
     p.add_argument('--folds', type=int, default=10, help='CV folds on the training split')

@@ -155,22 +155,29 @@ class GraspSuccessPredictor(BaseEstimator):
     def as_matrix(self, X):
         """Coerce grasps to the model's (n, d) float input.
 
-        ``X`` may be a (n, d) or (d,) array in :attr:`features_` order, a DataFrame (columns named
-        like the features, or ``cand_<metric>`` for ``source='candidate'``), one dict of
-        name -> value (e.g. ``MetricResult.raw`` plus context) or a list of such dicts. Missing
-        features raise InputError; NaN values are allowed (imputed).
+        ``X`` may be a (n, d) or (d,) array in :attr:`features_` order; a DataFrame or one of its
+        rows (a Series) with columns named like the features (``cand_<metric>`` columns are
+        preferred when ``source='candidate'``); one dict of name -> value (e.g.
+        ``MetricResult.raw`` plus context) or a list of such dicts. Missing features raise
+        InputError; NaN values are allowed (imputed).
         """
         self._check_fitted()
         d = len(self.features_)
+        if isinstance(X, pd.Series):  # one row of a try table
+            X = X.to_frame().T
         if isinstance(X, dict):
             X = [X]
         if isinstance(X, pd.DataFrame):
             columns = {}
             for name in self.features_:
-                if name in X.columns:
+                # a try table has both: a candidate-metric model must read cand_*
+                candidate = f'cand_{name}'
+                if self.source == 'candidate' and candidate in X.columns:
+                    columns[name] = X[candidate]
+                elif name in X.columns:
                     columns[name] = X[name]
-                elif f'cand_{name}' in X.columns:
-                    columns[name] = X[f'cand_{name}']
+                elif candidate in X.columns:
+                    columns[name] = X[candidate]
                 else:
                     raise InputError(f'input has no column {name}')
             return pd.DataFrame(columns).apply(pd.to_numeric, errors='coerce').to_numpy(float)

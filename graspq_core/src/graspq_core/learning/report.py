@@ -286,7 +286,10 @@ def write_report(table, out_dir, model=None, split='objects', seed=0,
                                       seed=seed).fit(train)
         origin = 'fitted on the training split'
     else:
-        origin = 'given model (its own training data; the test split here may overlap it)'
+        seen = set(results['test_objects']) & set(model.training_summary_.get('objects', []))
+        origin = ('given model; its training data shares no object with this test split'
+                  if not seen else 'given model; CAUTION: it was trained on test-split object(s) '
+                  + ', '.join(sorted(seen)))
     doc = model.score_table(test)
     results['predictor'] = {'origin': origin, 'scores': doc,
                             'model_info': model.model_info_}

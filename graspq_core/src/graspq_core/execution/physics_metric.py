@@ -1,0 +1,122 @@
+"""The physics metric baseline (in the style of Kappler et al. 2015, which the thesis compares
+against): the success rate of N dynamic simulations of a candidate under perturbations.
+
+Each simulation is a full lift-protocol try (:func:`~graspq_core.execution.protocol.run_try`)
+of the candidate with its hand pose perturbed in the hand frame (Gaussian, 1 cm per axis and
+0.1 rad per axis by default, as the thesis's sensitivity study) and its own tracking and arm
+noise. Not-valid tries (unreachable perturbations) do not count; the rate is SUCCESS / valid.
+The compute cost per candidate is measured and reported beside the rate.
+"""
+
+import os
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+import multiprocessing
+
+import numpy as np
+
+from graspq_core.errors import InputError
+
+
+def perturbed(candidate, rng, sigma_t=0.01, sigma_r=0.1):
+    """A copy of ``candidate`` with its hand pose perturbed in the hand frame."""
+    import dataclasses
+
+    from scipy.spatial.transform import Rotation
+
+    from graspq_core.types import Pose
+    m = candidate.pose.matrix()
+    delta = np.eye(4)
+    delta[:3, :3] = Rotation.from_rotvec(rng.normal(0.0, sigma_r, 3)).as_matrix()
+    delta[:3, 3] = rng.normal(0.0, sigma_t, 3)
+    return dataclasses.replace(candidate, pose=Pose.from_matrix(m @ delta, candidate.pose.frame_id))
+
+
+def physics_rate(world, kin, candidate, n=30, orientation_id=0, seed=0, sigma_t=0.01,
+                 sigma_r=0.1):
+    """(success rate over valid tries, valid tries, seconds) of ``n`` perturbed simulations."""
+    from graspq_core.execution.protocol import run_try
+    rng = np.random.default_rng(seed)
+    start = time.perf_counter()
+    outcomes = []
+    for i in range(int(n)):
+        tried = run_try(world, kin, perturbed(candidate, rng, sigma_t, sigma_r), orientation_id,
+                        rng, i, record_stream=False)
+        outcomes.append(tried.record.score)
+    valid = [s for s in outcomes if s != 'UNKNOWN']
+    rate = float(np.mean([s == 'SUCCESS' for s in valid])) if valid else float('nan')
+    return rate, len(valid), time.perf_counter() - start
+
+
+_WORLDS = {}
+
+
+def _task(task):
+    from graspq_core.execution.arm import ArmKinematics
+    from graspq_core.execution.world import World
+    from graspq_core.objects import load_object
+    key = (task['object_id'], task['hand'], task['variant'])
+    if key not in _WORLDS:
+        world = World.create(load_object(task['object_id'], variant=task['variant']),
+                             task['hand'])
+        _WORLDS[key] = (world, ArmKinematics(world.urdf_path, world.cfg.arm))
+    world, kin = _WORLDS[key]
+    rate, valid, seconds = physics_rate(world, kin, task['candidate'], task['n'],
+                                        task['orientation_id'], task['seed'])
+    return task['group_id'], rate, valid, seconds
+
+
+def annotate(data_dir, n=30, objects=None, seed=0, jobs=None, progress=True):
+    """Add ``physics_success_rate`` and ``physics_seconds`` columns to ``data_dir/tries.csv``.
+
+    One value per group (candidate): its perturbed simulations run on the light variant in the
+    candidate's first recorded orientation. The candidate poses come from the campaign's
+    ``runs/<object>__<hand>/candidates.csv`` tables. ``objects`` restricts the work (e.g. to the
+    held-out test objects); other rows keep NaN.
+    """
+    import pandas as pd
+    from tqdm import tqdm
+
+    from graspq_core.execution.campaign import candidates_from_table
+    from graspq_core.hands import load_hand
+    path = os.path.join(data_dir, 'tries.csv')
+    if not os.path.isfile(path):
+        raise InputError(f'{data_dir}: no tries.csv')
+    table = pd.read_csv(path)
+    groups = table.drop_duplicates('group_id')
+    if objects:
+        groups = groups[groups.object_id.isin(objects)]
+    tasks, lookup = [], {}
+    for (object_id, hand), rows in groups.groupby(['object_id', 'hand']):
+        cand_path = os.path.join(data_dir, 'runs', f'{object_id}__{hand}', 'candidates.csv')
+        if not os.path.isfile(cand_path):
+            raise InputError(f'{cand_path} missing: annotate needs the campaign folder')
+        if (object_id, hand) not in lookup:
+            lookup[(object_id, hand)] = {c.id: c for c, _, _ in
+                                         candidates_from_table(cand_path, load_hand(hand))}
+        for _, row in rows.iterrows():
+            cand = lookup[(object_id, hand)].get(row.candidate_id)
+            if cand is not None:
+                cand.object_id = object_id
+                tasks.append({'object_id': object_id, 'hand': hand, 'variant': 'light',
+                              'candidate': cand, 'group_id': row.group_id, 'n': n,
+                              'orientation_id': int(row.orientation_id), 'seed': seed})
+    jobs = jobs or os.cpu_count()
+    results = {}
+    ctx = multiprocessing.get_context('spawn')
+    with ProcessPoolExecutor(jobs, mp_context=ctx) as pool:
+        for group_id, rate, valid, seconds in tqdm(pool.map(_task, tasks), total=len(tasks),
+                                                   desc='physics metric', unit='candidate',
+                                                   file=sys.stderr,
+                                                   disable=None if progress else True):
+            results[group_id] = (rate, valid, seconds)
+    table['physics_success_rate'] = table.group_id.map(lambda g: results.get(g, (np.nan,))[0])
+    table['physics_seconds'] = table.group_id.map(
+        lambda g: results[g][2] if g in results else np.nan)
+    tmp = path + '.tmp'
+    table.to_csv(tmp, index=False)
+    os.replace(tmp, path)
+    seconds = [r[2] for r in results.values()]
+    return {'candidates': len(results), 'n': n, 'table': path,
+            'seconds_per_candidate': float(np.mean(seconds)) if seconds else float('nan')}
