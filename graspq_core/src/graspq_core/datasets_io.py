@@ -138,10 +138,9 @@ def rff_labels(records, key='cluster_id'):
     -------
     labels : list of str, one per record, in order
     """
+    from graspq_core.execution.clusters import label
     scores = {}
     for r in records:
-        if r.score in ('SUCCESS', 'FAIL'):
-            scores.setdefault(getattr(r, key), set()).add(r.score)
-    names = {frozenset({'SUCCESS'}): 'ROBUST', frozenset({'FAIL'}): 'FUTILE',
-             frozenset({'SUCCESS', 'FAIL'}): 'FRAGILE'}
-    return [names.get(frozenset(scores.get(getattr(r, key), ())), '') for r in records]
+        scores.setdefault(getattr(r, key), []).append(r.score)
+    labels = {k: label(v) for k, v in scores.items()}
+    return [labels[getattr(r, key)] for r in records]
