@@ -128,7 +128,9 @@ class Scene:
                                           physicsClientId=self.client)
             body = pb.createMultiBody(baseMass=0.0, baseCollisionShapeIndex=shape,
                                       baseVisualShapeIndex=visual, physicsClientId=self.client)
-            pb.changeDynamics(body, -1, lateralFriction=friction, restitution=0.0,
+            # pybullet multiplies the two bodies' coefficients: the object carries 1 so that the
+            # hand links' coefficient (the thesis mu) is the pair's
+            pb.changeDynamics(body, -1, lateralFriction=1.0, restitution=0.0,
                               physicsClientId=self.client)
             self.objects[path] = body
             self.clean = None
@@ -202,7 +204,9 @@ def close_hand(hb, q0, settings, trace=None):
     Returns
     -------
     steps : int
-    info : dict: 'stages' (name -> stage reached), 'timeout' (bool)
+    info : dict: 'stages' (name -> stage reached), 'timeout' (bool), 'targets' and 'forces'
+        ((n_joints,) float, the last motor command: position targets, torque limits), 'driving'
+        ((n_joints,) bool, driven by its motor's last stage, not merely held)
     """
     client = hb.client
     dt = settings.dt
@@ -268,8 +272,12 @@ def close_hand(hb, q0, settings, trace=None):
                     done[k] = True
         if done.all():
             settle = settings.settle_steps
+    driving = np.zeros(n, dtype=bool)
+    for k, motor in enumerate(motors):
+        driving[motor['stages'][stage_of[k]]['drive']] = True
     info = {'stages': {m['name']: s for m, s in zip(motors, stage_of)},
-            'timeout': steps >= max_steps}
+            'timeout': steps >= max_steps, 'targets': targets.copy(), 'forces': forces.copy(),
+            'driving': driving}
     return steps, info
 
 

@@ -143,3 +143,13 @@ def test_killed_campaign_leaves_readable_outputs_and_resumes(table, tmp_path):
     final = read_tries_csv(str(table_path))
     assert len({r['try_id'] for r in final}) == len(final)  # no try twice
     assert {t.try_id for t in read_tries(tmp_path / 'bag')} <= {r['try_id'] for r in final}
+
+
+def test_table_candidates_carry_the_static_closed_joints(table):
+    from graspq_core.execution.campaign import candidates_from_table
+    from graspq_core.hands import load_hand
+    path, _ = table
+    entries = candidates_from_table(path, load_hand('barrett'))
+    closed = entries[0][0].closed_joints
+    assert set(closed) >= {'f1_med_joint', 'f2_med_joint', 'f3_med_joint'}
+    assert closed['f1_med_joint'] > 0.3  # closed on the box, not the open preshape

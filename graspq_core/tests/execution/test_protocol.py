@@ -1,4 +1,5 @@
 import numpy as np
+import pybullet as pb
 import pytest
 
 from graspq_core.execution.handmade import top_down_candidate, upright_orientation
@@ -172,3 +173,46 @@ def test_large_objects_are_lifted_25_cm(scenes):
     toaster = load_object('toaster')
     assert toaster.size_class == 'large'
     assert lift_height(toaster, scene.world.cfg) == pytest.approx(0.25)
+
+
+def _closed(obj, cand):
+    from graspq_core.closure import close_candidate
+    grasp = close_candidate(obj, 'barrett', cand).grasp
+    return dict(zip(grasp.joint_names, map(float, grasp.joint_positions)))
+
+
+def test_finger_sweep_into_the_table_is_infeasible(scenes):
+    from graspq_core.execution.protocol import feasible
+    # the static closure has no table: on the 5.6 cm lemon a top-down Barrett closure wraps the
+    # fingers below the table top; on the 12 cm box they stop on its sides well above it
+    for object_id, expected in (('box', 'ok'), ('lemon', 'table_collision')):
+        scene = scenes(object_id)
+        orientation = upright_orientation(scene.obj)
+        cand = top_down_candidate(scene.world, orientation, standoff=0.01)
+        grasp = scene.world.resting_pose(orientation) @ cand.pose.matrix()
+        closed = _closed(scene.obj, cand)
+        assert feasible(scene.world, scene.kin, grasp, cand.preshape)[0] == 'ok'
+        assert feasible(scene.world, scene.kin, grasp, cand.preshape, closed=closed)[0] == expected
+
+
+def test_stalled_fingers_keep_squeezing(power):
+    from graspq_core.closure import ClosureSettings, close_hand
+    from graspq_core.execution.protocol import keep_squeezing
+    scene, cand, orientation = power
+    world, mh = scene.world, scene.world.mhand
+    world.restore_rest(orientation)
+    q_open = mh.configuration(cand.preshape)
+    mh.reset(q_open)
+    grasp = world.resting_pose(orientation) @ cand.pose.matrix()
+    q = scene.kin.solve(grasp)[0]
+    world.set_arm(q, teleport_hand=True)
+    steps, info = close_hand(mh, q_open, ClosureSettings(dt=world.dt, max_time=2.0))
+    assert info['driving'].dtype == bool and info['driving'].any()
+    keep_squeezing(mh, info)
+    world.step(60)
+    # each driven distal joint still pushes at (about) its stall torque a quarter second later
+    states = pb.getJointStates(world.hand_body, mh.joint_ids.tolist(), physicsClientId=world.client)
+    torques = np.abs([s[3] for s in states])
+    pushing = info['driving'] & (info['targets'] > mh.positions() + 0.5 * mh.lag_tol)
+    assert pushing.any()
+    assert np.all(torques[pushing] > 0.8 * info['forces'][pushing])

@@ -79,3 +79,12 @@ def test_hand_is_held_at_the_flange(scenes):
 def test_unknown_stable_pose_is_an_input_error(scenes):
     with pytest.raises(InputError, match='stable poses'):
         scenes('box').world.stable_pose(99)
+
+
+def test_object_spinning_friction_is_the_pair_value(scenes):
+    # bullet multiplies the two bodies' spinning coefficients: hand links and table carry 1
+    world = scenes('box').world
+    for body, link in [(world.hand_body, -1), (world.hand_body, 0), (world.table, -1)]:
+        assert pb.getDynamicsInfo(body, link, physicsClientId=world.client)[7] == pytest.approx(1.0)
+    spinning = pb.getDynamicsInfo(world.object_body, -1, physicsClientId=world.client)[7]
+    assert spinning == pytest.approx(world.cfg.friction.spinning) and spinning > 0

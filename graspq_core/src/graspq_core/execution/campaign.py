@@ -114,6 +114,15 @@ def _float(text):
         return math.nan
 
 
+def _closed_joints(text):
+    # the static closure's final joints (JSON object); None when absent or unreadable
+    try:
+        value = json.loads(text) if text else None
+    except (TypeError, ValueError):
+        return None
+    return {str(k): float(v) for k, v in value.items()} if isinstance(value, dict) else None
+
+
 def candidates_from_table(path, hand):
     """Candidates (status ok) and their metrics from a ``candidates.csv``.
 
@@ -140,6 +149,7 @@ def candidates_from_table(path, hand):
                     np.array([_float(row[f'pose_q{k}']) for k in 'xyzw']), 'object')
         cand = Candidate(row['candidate_id'], row.get('object_id', ''), hand.name, pose,
                          dict(hand.preshapes[index]), index)
+        cand.closed_joints = _closed_joints(row.get('joint_positions'))
         out.append((cand, {m: _float(row.get(m)) for m in METRIC_NAMES},
                     {m: _float(row.get(f'{m}_n')) for m in METRIC_NAMES}))
     return out
@@ -200,7 +210,8 @@ def feasible_orientations(spec, entries, progress=True):
         ok = []
         for o in wanted:
             grasp = world.resting_pose(o) @ cand.pose.matrix()
-            if feasible(world, kin, grasp, cand.preshape, clearance=clearance)[0] == 'ok':
+            if feasible(world, kin, grasp, cand.preshape, clearance=clearance,
+                        closed=getattr(cand, 'closed_joints', None))[0] == 'ok':
                 ok.append(o)
         out[cand.id] = ok
     return out

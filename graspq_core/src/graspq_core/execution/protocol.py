@@ -129,7 +129,8 @@ def lift_height(obj, cfg):
     return float(p.lift_height_large if obj.size_class == 'large' else p.lift_height)
 
 
-def feasible(world, kin, grasp, preshape=None, pregrasp_distance=None, clearance=0.0):
+def feasible(world, kin, grasp, preshape=None, pregrasp_distance=None, clearance=0.0,
+             closed=None):
     """Step 3's check for a grasp pose: reachable by IK and clear of the table.
 
     Leaves the arm in its initial pose.
@@ -141,6 +142,10 @@ def feasible(world, kin, grasp, preshape=None, pregrasp_distance=None, clearance
     preshape : dict or None, the hand's joints during the check (None: as they are)
     pregrasp_distance : float or None (default ``protocol.pregrasp_distance``), m
     clearance : float, m, the robot must stay this far from the table (0: not penetrating)
+    closed : dict or None, joint name -> value the static closure closed to (the candidate's
+        ``closed_joints``): the fingers' sweep from ``preshape`` to it at the grasp pose must not
+        go deeper than ``protocol.sweep_penetration`` into the table. The static closure has no
+        table; fingers that wrap under a resting object would strike it, on a real robot too
 
     Returns
     -------
@@ -164,8 +169,28 @@ def feasible(world, kin, grasp, preshape=None, pregrasp_distance=None, clearance
         if world.robot_touches(world.table, float(clearance)):
             reason = 'table_collision'
             break
+    if reason == 'ok' and preshape is not None and closed:
+        reason = _sweep_check(world, q_grasp, preshape, closed)
     world.set_arm(q_init, teleport_hand=True)
     return reason, q_pre, q_grasp
+
+
+def _sweep_check(world, q_grasp, preshape, closed, samples=4):
+    """'table_collision' when the fingers, swept linearly from the preshape to the static
+    closure's closed joints with the arm at ``q_grasp``, go into the table; else 'ok'."""
+    mh = world.mhand
+    q_open = mh.configuration(preshape)
+    q_closed = mh.configuration({**dict(preshape), **dict(closed)})
+    depth = -float(world.cfg.protocol.get('sweep_penetration', 0.002))
+    world.set_arm(q_grasp, teleport_hand=True)
+    reason = 'ok'
+    for s in np.linspace(0.0, 1.0, samples + 1)[1:]:
+        mh.reset(q_open + s * (q_closed - q_open))
+        if world.robot_touches(world.table, depth, hand_only=True):
+            reason = 'table_collision'
+            break
+    mh.reset(q_open)
+    return reason
 
 
 def _fast_pose(matrix):
@@ -314,7 +339,8 @@ def _run(world, kin, candidate, orientation_id, rng, stream_rng, try_index, ids,
                          float(arm.noise_orientation), rng)
     pregrasp = grasp @ _translate(-float(p.pregrasp_distance))
     record.hand_pose = _pose(grasp)
-    reason, q_pre, q_grasp = feasible(world, kin, grasp, candidate.preshape)
+    reason, q_pre, q_grasp = feasible(world, kin, grasp, candidate.preshape,
+                                      closed=getattr(candidate, 'closed_joints', None))
     if reason != 'ok':
         return finish(reason, 'CHECK_FEASIBLE')
     if (out := stop_if_cancelled()) is not None:
@@ -350,8 +376,10 @@ def _run(world, kin, candidate, orientation_id, rng, stream_rng, try_index, ids,
     state['holding'] = True
     state['place'] = _translate(float(p.place_margin)) @ world.target
     settings = ClosureSettings(dt=world.dt, max_time=float(p.close_max_time), settle_steps=12)
-    steps, _ = close_hand(mh, q_open, settings)
+    steps, closed = close_hand(mh, q_open, settings)
     world.steps += steps
+    if p.get('squeeze_after_close', True):
+        keep_squeezing(mh, closed)
     at_close = world.object_pose()
     record.hand_pose = _pose(world.hand_pose())
     record.joint_positions = mh.positions()
@@ -419,6 +447,33 @@ def _run(world, kin, candidate, orientation_id, rng, stream_rng, try_index, ids,
     world.set_arm(q_init, teleport_hand=True)
     mh.reset(q_open)
     return finish('ok', 'RETURN')
+
+
+def keep_squeezing(mh, closed):
+    """Keep every joint that stalled against the object pushing with its stall torque.
+
+    :func:`~graspq_core.closure.close_hand` leaves a stalled joint's target ``lag_tol`` ahead
+    of it. Rigid bodies have no pad compliance to store the squeeze, so the first tenth of a
+    millimetre the object creeps (or the contact's penetration is corrected) closes that gap
+    and the grip force falls to zero during the lift. A real hand keeps its grip (the SDH
+    holds its motor current; the Barrett's worm gear locks a squeezed, elastic finger), which
+    a target at the joint's limit with the stall torque as force limit reproduces.
+
+    Parameters
+    ----------
+    mh : MountedHand, just closed
+    closed : dict, ``close_hand``'s info ('targets', 'forces': its last command; 'driving')
+    """
+    targets = np.array(closed['targets'], dtype=float)
+    forces = np.array(closed['forces'], dtype=float)
+    # held joints (the Barrett's proximal after breakaway) keep their position hold
+    pushing = np.asarray(closed['driving'], bool) & (targets - mh.positions() > 0.5 * mh.lag_tol)
+    targets[pushing] = mh.upper[pushing]
+    hook, mh.pre_step = mh.pre_step, None  # no step follows here: the weight is not due yet
+    try:
+        mh.command(targets, forces)
+    finally:
+        mh.pre_step = hook
 
 
 def _held(world, base_z, height, p):

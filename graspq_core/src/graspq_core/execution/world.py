@@ -232,7 +232,11 @@ class World:
         mu = float(cfg.friction.hand_object)
         arm_links = range(-1, pb.getNumJoints(self.arm, physicsClientId=c))
         for link in self.mhand.link_names:
+            # bullet multiplies spinning coefficients too: 1 here makes the object's value the
+            # pair value (left at pybullet's 0, any object value would be void). Not rolling:
+            # a rolling coefficient on the bodies made restored tries non-reproducible
             pb.changeDynamics(self.hand_body, link, lateralFriction=mu, restitution=0.0,
+                              spinningFriction=1.0,
                               linearDamping=0.0, angularDamping=0.0, physicsClientId=c)
             for arm_link in arm_links:  # arm and hand are one rigid robot at the flange
                 pb.setCollisionFilterPair(self.arm, self.hand_body, arm_link, link, 0,
@@ -261,7 +265,7 @@ class World:
         center = list(cfg.table.center_xy) + [self.table_top - TABLE_THICKNESS / 2]
         self.table = pb.createMultiBody(0.0, shape, visual, center, physicsClientId=c)
         pb.changeDynamics(self.table, -1, lateralFriction=float(cfg.friction.table_object),
-                          physicsClientId=c)
+                          spinningFriction=1.0, physicsClientId=c)
 
     def _load_object(self):
         c, obj, cfg = self.client, self.obj, self.cfg
