@@ -100,12 +100,27 @@ class Scene:
         self.settings = settings
         self.hands = {}
         self.objects = {}
+        # pybullet reuses the id of a disconnected client: a marker body at a position of its own
+        # tells whether this scene still lives in the client that has its id
+        self._marker_at = (float(np.random.default_rng().uniform(-1e4, -9e3)), 7e3, -7e3)
+        self._marker = pb.createMultiBody(baseMass=0.0, basePosition=self._marker_at,
+                                          physicsClientId=client)
         self.clean = None  # saveState id of the parked world; reset when bodies are added
         pb.setGravity(0, 0, 0, physicsClientId=client)
         pb.setPhysicsEngineParameter(fixedTimeStep=settings.dt,
                                      numSolverIterations=settings.solver_iterations,
                                      contactBreakingThreshold=0.002,
                                      physicsClientId=client)
+
+    def alive(self):
+        """False when the client was disconnected (and its id perhaps reused) since."""
+        if not pb.isConnected(self.client):
+            return False
+        try:
+            at = pb.getBasePositionAndOrientation(self._marker, physicsClientId=self.client)[0]
+        except pb.error:
+            return False
+        return np.allclose(at, self._marker_at)
 
     def hand(self, hand):
         if hand.name not in self.hands:
@@ -161,7 +176,7 @@ def get_scene(client=None, settings=None):
     client = get_client() if client is None else client
     # keyed by process too: a forked child inherits the parent's table but not its clients
     key = (os.getpid(), client)
-    if key not in _SCENES:
+    if key not in _SCENES or not _SCENES[key].alive():
         _SCENES[key] = Scene(client, settings or ClosureSettings(speed_scale=STATIC_SPEED_SCALE))
     return _SCENES[key]
 

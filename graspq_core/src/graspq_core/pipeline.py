@@ -66,6 +66,7 @@ class GraspPipeline:
         if client is None or not pb.isConnected(client):
             client = pb.connect(pb.DIRECT)
             self._local.client = client
+            self._local.bodies = {}   # bodies of an earlier client are gone
         return client
 
     # --- stages ---------------------------------------------------------------------------------
@@ -106,10 +107,10 @@ class GraspPipeline:
         """
         from graspq_core.hands.bullet import HandBody
         client = self._client()
-        bodies = self._local.__dict__.setdefault('bodies', {})
-        if (client, hand.name) not in bodies:
-            bodies[(client, hand.name)] = HandBody(hand, client)
-        body = bodies[(client, hand.name)]
+        bodies = self._local.bodies
+        if hand.name not in bodies:
+            bodies[hand.name] = HandBody(hand, client)
+        body = bodies[hand.name]
         world = object_pose.matrix()
         vertices = np.asarray(obj.mesh.vertices, float)
         support = float((vertices @ world[:3, :3].T + world[:3, 3])[:, 2].min()) + clearance
@@ -122,6 +123,7 @@ class GraspPipeline:
             lowest = min(pb.getAABB(body.body, link, physicsClientId=client)[0][2]
                          for link in links)
             keep.append(lowest >= support)
+        body.place((0.0, -50.0, 50.0), (0.0, 0.0, 0.0, 1.0))  # out of the closure scene's way
         return keep
 
     def evaluate(self, object_id, candidates, friction=0.0):

@@ -14,9 +14,10 @@ from graspq_core.learning import default_model_path
 
 
 def test_two_hands_one_object_end_to_end(tmp_path, tiny_model):
-    result = benchmark_hands(['sah', 'barrett'], ['lemon'], tmp_path, candidates=10, jobs=1,
-                             model=tiny_model, sensitivity_references=1,
-                             sensitivity_variations=4, progress=False)
+    # enough references and variations that some survive the force-closure filter
+    result = benchmark_hands(['sah', 'barrett'], ['lemon'], tmp_path, candidates=16, jobs=1,
+                             model=tiny_model, sensitivity_references=2,
+                             sensitivity_variations=6, progress=False)
     summary = result.summary
     assert list(summary.index) == ['sah', 'barrett']
     for hand, row in summary.iterrows():
