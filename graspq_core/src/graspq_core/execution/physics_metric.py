@@ -111,9 +111,10 @@ def annotate(data_dir, n=30, objects=None, seed=0, jobs=None, progress=True):
                                                    file=sys.stderr,
                                                    disable=None if progress else True):
             results[group_id] = (rate, valid, seconds)
-    table['physics_success_rate'] = table.group_id.map(lambda g: results.get(g, (np.nan,))[0])
-    table['physics_seconds'] = table.group_id.map(
-        lambda g: results[g][2] if g in results else np.nan)
+    # earlier annotations of other objects are kept
+    for column, pick in (('physics_success_rate', 0), ('physics_seconds', 2)):
+        new = table.group_id.map(lambda g: results[g][pick] if g in results else np.nan)
+        table[column] = new.fillna(table[column]) if column in table else new
     tmp = path + '.tmp'
     table.to_csv(tmp, index=False)
     os.replace(tmp, path)
