@@ -30,7 +30,11 @@ def run(argv, timeout=1800):
 def main():
     names = sys.argv[1:] or list(CORE) + ['rank']
     graspq = os.path.join(os.path.dirname(sys.executable), 'graspq')
+    previous = os.path.join(ROOT, 'bench', 'results.json')
     results = {}
+    if sys.argv[1:] and os.path.isfile(previous):  # a partial run updates the named benches only
+        with open(previous) as f:
+            results = json.load(f)['results']
     for name in names:
         print(f'[bench] {name} ...', file=sys.stderr, flush=True)
         if name == 'rank':

@@ -54,7 +54,7 @@ class CandidateGenerator(Node):
         response.success = True
         response.message = (f'{len(candidates)} candidates for {request.object_id} / {request.hand}'
                             f' ({dropped} dropped: hand below the table)')
-        if self._publish_topic:
+        if self._publish_topic and not request.quiet:
             self._pub.publish(response.candidates)
         return response
 

@@ -92,7 +92,7 @@ class GraspRanker(Node):
         """(list of (evaluation msg, prediction msg) by predicted success, n_cand, n_eval)."""
         gen = self._call('generate', GenerateCandidates.Request(
             object_id=request.object_id, hand=request.hand,
-            object_pose=cv.pose_to_msg(object_pose),
+            object_pose=cv.pose_to_msg(object_pose), quiet=True,
             max_candidates=request.max_candidates or self._default_candidates, seed=request.seed))
         candidates = gen.candidates.candidates
         if not candidates:
