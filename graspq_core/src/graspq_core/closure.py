@@ -128,7 +128,7 @@ class Scene:
             self.clean = None
         return self.hands[hand.name]
 
-    def object(self, obj, friction):
+    def object(self, obj):
         path = str(obj.collision_path)
         if path not in self.objects:
             if not os.path.isfile(path):
@@ -430,7 +430,7 @@ def close_candidate(obj, hand, candidate, client=None, settings=None, metrics=Tr
     scene = get_scene(client, settings)
     settings = scene.settings
     hb = scene.hand(hand)
-    body = scene.object(obj, float(hand.description.get('friction', 0.4)))
+    body = scene.object(obj)
     scene.activate(hb, body)
     pose = candidate.pose
     if getattr(pose, 'frame_id', 'object') not in ('object', 'world'):

@@ -71,18 +71,8 @@ def read_messages(bag_path, topics=None):
     ------
     (topic, msgtype, timestamp_ns, message) : message is the deserialised rosbags object
     """
-    if _is_empty(bag_path):
-        return
-    reader = _reader(bag_path)
-    try:
-        wanted = None if topics is None else set(topics)
-        conns = [c for c in reader.connections if wanted is None or c.topic in wanted]
-        if not conns:
-            return
-        for conn, t_ns, raw in reader.messages(connections=conns):
-            yield conn.topic, conn.msgtype, t_ns, _deserialize(reader, raw, conn.msgtype)
-    finally:
-        reader.close()
+    for reader, conn, t_ns, raw in _raw_messages(bag_path, topics):
+        yield conn.topic, conn.msgtype, t_ns, _deserialize(reader, raw, conn.msgtype)
 
 
 def read_tries(bag_path, topic=EXPERIMENTS_TOPIC):
@@ -159,14 +149,22 @@ def read_raw(bag_path, topics=None):
       encapsulation header, the rmw serialised form); durability 'transient_local' or 'volatile'
       from the recorded QoS
     """
+    for _, conn, t_ns, raw in _raw_messages(bag_path, topics):
+        yield conn.topic, conn.msgtype, t_ns, bytes(raw), _durability(conn)
+
+
+def _raw_messages(bag_path, topics=None):
+    """(reader, connection, timestamp_ns, raw) of a bag's messages in time order."""
     if _is_empty(bag_path):
         return
     reader = _reader(bag_path)
     try:
         wanted = None if topics is None else set(topics)
         conns = [c for c in reader.connections if wanted is None or c.topic in wanted]
+        if not conns:
+            return
         for conn, t_ns, raw in reader.messages(connections=conns):
-            yield conn.topic, conn.msgtype, t_ns, bytes(raw), _durability(conn)
+            yield reader, conn, t_ns, raw
     finally:
         reader.close()
 
