@@ -43,8 +43,8 @@ from graspq_core.execution.config import load_config
 from graspq_core.execution.mount import (ARM_JOINTS, FLANGE_LINK, arm_urdf_path, combined_urdf,
                                          mount_matrix)
 from graspq_core.hands import load_hand
+from graspq_core.hands.bullet import HandBody
 from graspq_core.hands.model import pybullet_joint_index
-from graspq_core.hands.rules import build_motors
 from graspq_core.types import Contact
 
 TABLE_THICKNESS = 0.04
@@ -97,29 +97,13 @@ def _inertial_offset(body, client, link=-1):
     return pose_matrix(info[3], info[4])
 
 
-class MountedHand:
-    """The hand body's joints, with the interface of :class:`graspq_core.hands.bullet.HandBody`
-    that :func:`graspq_core.closure.close_hand` uses (``command``, ``positions``, ``motors``...)."""
+class MountedHand(HandBody):
+    """The hand body of the arm + hand model, driven like a :class:`HandBody` (which
+    :func:`graspq_core.closure.close_hand` uses); ``pre_step`` runs before every command."""
 
     def __init__(self, hand, body, client):
-        self.hand = hand
-        self.body = body
-        self.client = client
-        self.index = pybullet_joint_index(body, client)
-        self.names = list(hand.joint_names)
-        self.joint_ids = np.array([self.index[n] for n in self.names])
-        self.link_names = {self.index['link:' + link]: link
-                           for link in hand.link_chains if 'link:' + link in self.index}
-        self.link_names[-1] = hand.root_link
+        self._attach(hand, body, client)
         self.pre_step = None
-        self.motors = build_motors(hand)
-        closing = hand.description['closing']
-        self.speed = float(closing['speed'])
-        self.lag_tol = float(closing.get('lag_tol', 0.04))
-        self.hold_torque = float(closing.get('hold_torque', 5.0))
-        limits = hand.limits
-        self.lower = np.array([limits[n][0] for n in self.names])
-        self.upper = np.array([limits[n][1] for n in self.names])
 
     def configuration(self, preshape=None):
         """(n_joints,) float: the preshape (mimic joints follow leaders), clipped to the limits."""
@@ -143,16 +127,7 @@ class MountedHand:
         :func:`graspq_core.closure.close_hand` step pybullet right after commanding)."""
         if self.pre_step is not None:
             self.pre_step()
-        pb.setJointMotorControlArray(self.body, self.joint_ids.tolist(), pb.POSITION_CONTROL,
-                                     targetPositions=list(map(float, targets)),
-                                     forces=list(map(float, forces)),
-                                     positionGains=[1.0] * len(targets),
-                                     velocityGains=[1.0] * len(targets),
-                                     physicsClientId=self.client)
-
-    def positions(self):
-        states = pb.getJointStates(self.body, self.joint_ids.tolist(), physicsClientId=self.client)
-        return np.array([s[0] for s in states])
+        super().command(targets, forces)
 
 
 class World:

@@ -21,11 +21,21 @@ class HandBody:
     """
 
     def __init__(self, hand, client):
+        body = pb.loadURDF(str(hand.urdf_path), useFixedBase=True, physicsClientId=client,
+                           flags=pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_USE_IMPLICIT_CYLINDER)
+        self._attach(hand, body, client)
+        friction = float(hand.description.get('friction', 0.4))
+        for link in [-1] + list(range(pb.getNumJoints(self.body, physicsClientId=client))):
+            pb.changeDynamics(self.body, link, lateralFriction=friction, restitution=0.0,
+                              linearDamping=0.0, angularDamping=0.0, jointDamping=0.0,
+                              physicsClientId=client)
+
+    def _attach(self, hand, body, client):
+        """Index the joints, motors, closing parameters and limits of ``hand`` in ``body``."""
         self.hand = hand
         self.client = client
-        self.body = pb.loadURDF(str(hand.urdf_path), useFixedBase=True, physicsClientId=client,
-                                flags=pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_USE_IMPLICIT_CYLINDER)
-        self.index = pybullet_joint_index(self.body, client)
+        self.body = body
+        self.index = pybullet_joint_index(body, client)
         self.names = list(hand.joint_names)
         self.joint_ids = np.array([self.index[n] for n in self.names])
         self.link_names = {self.index['link:' + link]: link
@@ -36,11 +46,6 @@ class HandBody:
         self.speed = float(closing['speed'])
         self.lag_tol = float(closing.get('lag_tol', 0.04))
         self.hold_torque = float(closing.get('hold_torque', 5.0))
-        friction = float(hand.description.get('friction', 0.4))
-        for link in [-1] + list(range(pb.getNumJoints(self.body, physicsClientId=client))):
-            pb.changeDynamics(self.body, link, lateralFriction=friction, restitution=0.0,
-                              linearDamping=0.0, angularDamping=0.0, jointDamping=0.0,
-                              physicsClientId=client)
         limits = hand.limits
         self.lower = np.array([limits[n][0] for n in self.names])
         self.upper = np.array([limits[n][1] for n in self.names])
