@@ -64,7 +64,6 @@ def recompute_metrics(record, friction=0.4, cone_edges=8, pipeline=None, normali
     pipeline : pipeline.GraspPipeline or None, for cached objects and hands
     """
     from graspq_core.metrics import evaluate_grasp
-    from graspq_core.pipeline import GraspPipeline
     if not friction > 0:
         raise InputError(f'friction must be > 0, got {friction}')
     pipeline = pipeline or _default_pipeline()
@@ -95,7 +94,6 @@ def recompute_metrics(record, friction=0.4, cone_edges=8, pipeline=None, normali
     out.metrics, out.metrics_normalized = result.raw, result.normalized
     out.force_closure = bool(result.force_closure)
     out.normalization_id = record.normalization_id or 'thesis_p10_p90'
-    del GraspPipeline
     return out
 
 
