@@ -29,7 +29,7 @@ test-core: setup
 	@tools/without_ros.sh .venv/bin/python -m pytest -p noros graspq_core/tests $(PYTEST_ARGS)
 
 bench: setup
-	@$(IN_ENV) python tools/bench_all.py
+	@$(IN_ENV) python -m graspq_bench.run_all
 
 clean:
 	rm -rf build install log

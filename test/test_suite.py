@@ -1,7 +1,7 @@
 """The node suite end to end: real rclpy, each node in its own process (`graspq up`).
 
 Covers "rank grasps for object", the ExecuteGrasp action (feedback, bag, cancel), bag replay into
-the evaluator, offline relabelling, model reload, and every bad request of issue 7.
+the evaluator, offline relabelling, model reload, and every bad request the README names.
 """
 
 import hashlib

@@ -3,8 +3,7 @@ import math
 import pytest
 
 from graspq_core.bags.sample import sample_try
-from graspq_core.datasets_io import (TRY_COLUMNS, read_tries_csv, rff_labels, try_row,
-                                     write_tries_csv)
+from graspq_core.datasets_io import TRY_COLUMNS, read_tries_csv, try_row, write_tries_csv
 from graspq_core.errors import InputError
 
 
@@ -39,11 +38,3 @@ def test_read_rejects_missing_columns(tmp_path):
         read_tries_csv(tmp_path / 't.csv')
     with pytest.raises(InputError):
         read_tries_csv(tmp_path / 'none.csv')
-
-
-def test_rff_labels_follow_thesis_5_6():
-    records = [sample_try(i) for i in range(6)]  # scores cycle SUCCESS, FAIL, UNKNOWN
-    for r, cluster, score in zip(records, 'aabbcd', ['SUCCESS', 'SUCCESS', 'SUCCESS', 'FAIL',
-                                                      'FAIL', 'UNKNOWN']):
-        r.cluster_id, r.score = cluster, score
-    assert rff_labels(records) == ['ROBUST', 'ROBUST', 'FRAGILE', 'FRAGILE', 'FUTILE', '']

@@ -11,7 +11,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from graspq_core.errors import GraspqError
-from graspq_core.pipeline import GraspPipeline
+from graspq_core.ranking import GraspPipeline
 from graspq_nodes import conversions as cv
 from graspq_nodes.spin import declare, run
 

@@ -13,11 +13,9 @@ from graspq_msgs.msg import (Contact as ContactMsg, ExperimentalGrasp as Experim
 import numpy as np
 from sensor_msgs.msg import JointState
 
+from graspq_core.constants import GRASP_CLASSES, METRIC_NAMES, PROTOCOL_STEPS, SCORES
 from graspq_core.errors import InputError
-from graspq_core.types import (Contact, ExperimentalGrasp, GRASP_CLASSES, PROTOCOL_STEPS, Pose,
-                               SCORES)
-
-METRIC_NAMES = ('QA1', 'QA2', 'QA3', 'QB1', 'QB2', 'QB3', 'QC1', 'QC2', 'QD1', 'QD2')
+from graspq_core.types import Contact, ExperimentalGrasp, Pose
 CLOSURE_STATUS = {'ok': GraspEvaluation.CLOSURE_OK,
                   'in_collision': GraspEvaluation.CLOSURE_IN_COLLISION,
                   'no_contact': GraspEvaluation.CLOSURE_NO_CONTACT,

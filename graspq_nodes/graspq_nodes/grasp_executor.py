@@ -22,7 +22,7 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallb
 from rclpy.node import Node
 
 from graspq_core.errors import GraspqError, InputError
-from graspq_core.types import GRASP_CLASSES, PROTOCOL_STEPS
+from graspq_core.constants import GRASP_CLASSES, PROTOCOL_STEPS
 from graspq_nodes import conversions as cv
 from graspq_nodes.candidate_generator import LATCHED
 from graspq_nodes.object_tracker import POSE_QOS
@@ -148,7 +148,8 @@ class GraspExecutor(Node):
         return candidate
 
     def _execute(self, handle):
-        from graspq_core.execution.clusters import StopRule, label, run_cluster
+        from graspq_core.execution.clusters import StopRule, run_cluster
+        from graspq_core.labels import label
         from graspq_core.execution.protocol import run_try
         goal = handle.request
         result = ExecuteGrasp.Result()

@@ -17,7 +17,7 @@ from rclpy.node import Node
 from visualization_msgs.msg import MarkerArray
 
 from graspq_core.errors import GraspqError, InputError
-from graspq_core.pipeline import GraspPipeline
+from graspq_core.ranking import GraspPipeline
 from graspq_nodes import conversions as cv
 from graspq_nodes.markers import grasp_markers
 from graspq_nodes.object_tracker import POSE_QOS

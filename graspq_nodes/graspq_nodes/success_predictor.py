@@ -17,7 +17,7 @@ from rclpy.node import Node
 
 from graspq_core.errors import GraspqError
 from graspq_core.learning import load_default_predictor, load_model
-from graspq_core.pipeline import GraspPipeline
+from graspq_core.ranking import GraspPipeline
 from graspq_nodes import conversions as cv
 from graspq_nodes.spin import declare, run
 

@@ -8,9 +8,9 @@ import csv
 import math
 import os
 
+from graspq_core.constants import CLASSES, METRIC_NAMES
 from graspq_core.errors import InputError
 
-METRIC_NAMES = ('QA1', 'QA2', 'QA3', 'QB1', 'QB2', 'QB3', 'QC1', 'QC2', 'QD1', 'QD2')
 TRY_COLUMNS = (
     ('try_id', 'cluster_id', 'group_id', 'candidate_id', 'object_id', 'hand', 'variant',
      'object_mass', 'object_volume', 'orientation_id', 'gravity_x', 'gravity_y', 'gravity_z',
@@ -20,7 +20,7 @@ TRY_COLUMNS = (
 _STR = {'try_id', 'cluster_id', 'group_id', 'candidate_id', 'object_id', 'hand', 'variant',
         'score', 'reason', 'last_step', 'cluster_label', 'group_label'}
 _INT = {'orientation_id', 'try_index'}
-_LABELS = ('', 'ROBUST', 'FRAGILE', 'FUTILE')
+_LABELS = ('',) + CLASSES
 
 
 def try_row(record, candidate_metrics=None, cluster_label='', group_label=''):
@@ -127,20 +127,3 @@ def _parse(column, text):
     except ValueError:
         return text
 
-
-def rff_labels(records, key='cluster_id'):
-    """Robust / Fragile / Futile label per try from the scored tries sharing ``key`` (thesis 5.6).
-
-    All scored tries SUCCESS -> ROBUST, all FAIL -> FUTILE, both -> FRAGILE; a set with no
-    scored try (only UNKNOWN) gets ''.
-
-    Returns
-    -------
-    labels : list of str, one per record, in order
-    """
-    from graspq_core.execution.clusters import label
-    scores = {}
-    for r in records:
-        scores.setdefault(getattr(r, key), []).append(r.score)
-    labels = {k: label(v) for k, v in scores.items()}
-    return [labels[getattr(r, key)] for r in records]

@@ -15,7 +15,9 @@ import threading
 import numpy as np
 import pybullet as pb
 
+from graspq_core import constants
 from graspq_core.errors import InputError
+from graspq_core.labels import count_labels, record_labels
 
 _LOCAL = threading.local()
 
@@ -103,7 +105,7 @@ def _names():
 
 
 def _default_pipeline():
-    from graspq_core.pipeline import GraspPipeline
+    from graspq_core.ranking import GraspPipeline
     if getattr(_LOCAL, 'pipeline', None) is None:
         _LOCAL.pipeline = GraspPipeline()
     return _LOCAL.pipeline
@@ -135,16 +137,16 @@ def relabel_bag(bag, out_bag, model=None, friction=0.4, cone_edges=8, table=None
     records = read_tries(bag)
     if not records:
         raise InputError(f'{bag}: no tries on /graspq/experiments')
-    old_clusters = _labels_by(records, 'cluster_id')
+    old_clusters = record_labels(records, 'cluster_id')
     pipeline = _default_pipeline()
     new = [recompute_metrics(r, friction, cone_edges, pipeline)
            for r in tqdm(records, desc='relabel', unit='try', file=sys.stderr,
                          disable=None if progress else True)]
     # Re-cluster from the recorded conditions (the ids may have been written by another scheme).
     for r in new:
-        r.cluster_id = f'{r.candidate_id}/o{int(r.orientation_id)}/{r.variant}'
-        r.group_id = r.candidate_id
-    clusters, groups = _labels_by(new, 'cluster_id'), _labels_by(new, 'group_id')
+        r.cluster_id = constants.cluster_id(r.candidate_id, r.orientation_id, r.variant)
+        r.group_id = constants.group_id(r.candidate_id)
+    clusters, groups = record_labels(new, 'cluster_id'), record_labels(new, 'group_id')
     predictions = [None] * len(new)
     if model:
         from graspq_core.learning import load_model
@@ -152,7 +154,7 @@ def relabel_bag(bag, out_bag, model=None, friction=0.4, cone_edges=8, table=None
         rows = [{**r.metrics, 'force_closure': r.force_closure, 'object_mass': r.object_mass,
                  'object_volume': r.object_volume, 'gravity_x': r.gravity[0],
                  'gravity_y': r.gravity[1], 'gravity_z': r.gravity[2]} for r in new]
-        from graspq_core.pipeline import GraspPipeline
+        from graspq_core.ranking import GraspPipeline
         predictions = GraspPipeline.predict(predictor, rows)
     os.makedirs(os.path.dirname(os.path.abspath(out_bag)), exist_ok=True)
     with BagWriter(out_bag) as writer:
@@ -173,22 +175,10 @@ def relabel_bag(bag, out_bag, model=None, friction=0.4, cone_edges=8, table=None
         'tries': len(new), 'bag': os.path.abspath(out_bag), 'table': os.path.abspath(table),
         'friction': friction, 'cone_edges': cone_edges, 'model': model or '',
         'clusters': len(clusters), 'groups': len(groups),
-        'cluster_labels_before': _count(old_clusters.values()),
-        'cluster_labels_after': _count(clusters.values()),
-        'group_labels': _count(groups.values()),
+        'cluster_labels_before': count_labels(old_clusters.values()),
+        'cluster_labels_after': count_labels(clusters.values()),
+        'group_labels': count_labels(groups.values()),
         'force_closure_changed': changed_fc,
-        'predicted': _count(p['class'] for p in predictions if p) if model else {},
+        'predicted': count_labels(p['class'] for p in predictions if p) if model else {},
     }
 
-
-def _labels_by(records, key):
-    """dict key value -> Robust / Fragile / Futile label of the records sharing it."""
-    from graspq_core.datasets_io import rff_labels
-    return dict(zip((getattr(r, key) for r in records), rff_labels(records, key)))
-
-
-def _count(values):
-    out = {}
-    for v in values:
-        out[v or 'UNLABELED'] = out.get(v or 'UNLABELED', 0) + 1
-    return out

@@ -8,6 +8,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from graspq_core.constants import GRASP_CLASSES, PROTOCOL_STEPS, SCORES  # noqa: F401 (re-exported)
+
 
 @dataclass
 class Pose:
@@ -97,14 +99,6 @@ class Grasp:
     joint_names: tuple = ()
     joint_positions: np.ndarray = None
 
-
-# Protocol steps (thesis 5.5.2), the same numbers as graspq_msgs/ProtocolStep.
-PROTOCOL_STEPS = ('NONE', 'INITIAL_POSE', 'ESTIMATE_POSE', 'CHECK_FEASIBLE', 'APPROACH', 'CLOSE',
-                  'LIFT', 'HOLD', 'PLACE', 'OPEN', 'RETURN')
-# Scores of a try, as graspq_msgs/GraspOutcome; UNKNOWN = Not valid.
-SCORES = ('UNKNOWN', 'SUCCESS', 'FAIL')
-# Cluster / group labels, as graspq_msgs/GraspClass.
-GRASP_CLASSES = ('UNLABELED', 'ROBUST', 'FRAGILE', 'FUTILE')
 
 
 @dataclass

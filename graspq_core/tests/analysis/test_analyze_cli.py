@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from graspq_core.analysis.pipeline import write_sensitivity_report
+from graspq_core.analysis.runners import write_sensitivity_report
 from graspq_core.analysis.sensitivity import run_sensitivity
 from graspq_core.analysis.threshold_files import read_threshold_file
 from graspq_core.cli import main

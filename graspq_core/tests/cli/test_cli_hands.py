@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from graspq_core.cli import COMMAND_MODULES, generate, hands
-from graspq_core.generate import COLUMNS
+from graspq_core.candidate_table import COLUMNS
 
 
 def _run(argv):

@@ -10,7 +10,7 @@ from graspq_core.datasets_io import TRY_COLUMNS, read_tries_csv
 from graspq_core.execution.campaign import CampaignSpec, quality, run_campaign, select
 from graspq_core.execution.clusters import StopRule
 from graspq_core.execution.handmade import top_down_candidate, upright_orientation
-from graspq_core.generate import COLUMNS, candidate_row
+from graspq_core.candidate_table import COLUMNS, candidate_row
 
 
 @pytest.fixture(scope='module')

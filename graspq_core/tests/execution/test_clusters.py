@@ -2,8 +2,7 @@ import numpy as np
 import pytest
 
 from graspq_core.errors import InputError
-from graspq_core.execution.clusters import (StopRule, group_labels, label, majority, run_cluster,
-                                            summarize)
+from graspq_core.execution.clusters import StopRule, run_cluster
 from graspq_core.execution.protocol import TryResult
 from graspq_core.types import ExperimentalGrasp, Pose
 
@@ -46,37 +45,6 @@ def test_stop_rule_parsing():
     for bad in ('5-3', 'x', '0-2', '1-2-3'):
         with pytest.raises(InputError):
             StopRule.parse(bad)
-
-
-def test_labels():
-    assert label(['SUCCESS', 'SUCCESS', 'UNKNOWN', 'SUCCESS']) == 'ROBUST'
-    assert label(['FAIL', 'FAIL', 'FAIL']) == 'FUTILE'
-    assert label(['SUCCESS', 'FAIL', 'SUCCESS', 'SUCCESS']) == 'FRAGILE'
-    assert label(['UNKNOWN', 'UNKNOWN']) == ''
-    assert majority(['SUCCESS', 'FAIL', 'SUCCESS']) == 'SUCCESS'
-    assert majority(['SUCCESS', 'FAIL']) == 'FAIL'
-    assert majority(['UNKNOWN']) == 'UNKNOWN'
-
-
-def test_disagreeing_cluster_is_fragile_and_its_average_grasp_ignores_not_valid_tries():
-    scores = ['SUCCESS', 'FAIL', 'UNKNOWN', 'SUCCESS', 'FAIL', 'SUCCESS']
-    values = [0.2, 0.4, 9.0, 0.6, 0.8, 1.0]
-    records = [_record(s, i, qa1=v) for i, (s, v) in enumerate(zip(scores, values))]
-    summary = summarize(records)
-    assert summary.label == 'FRAGILE'
-    assert summary.score == 'SUCCESS'
-    assert (summary.n_tries, summary.n_valid) == (6, 5)
-    assert summary.metrics['QA1'] == pytest.approx(0.6)
-    assert np.isnan(summary.metrics['QB1'])
-    assert np.allclose(summary.gravity, [0, 0, -1])
-
-
-def test_group_labels_span_variants_and_orientations():
-    records = [_record('SUCCESS', 0, 'c1/o0/light', 'c1'),
-               _record('SUCCESS', 1, 'c1/o0/light', 'c1'),
-               _record('FAIL', 0, 'c1/o0/heavy', 'c1'), _record('FAIL', 0, 'c2/o1/light', 'c2'),
-               _record('UNKNOWN', 0, 'c3/o0/light', 'c3')]
-    assert group_labels(records) == {'c1': 'FRAGILE', 'c2': 'FUTILE', 'c3': ''}
 
 
 def test_run_cluster_follows_the_rule_and_stops_on_cancel():

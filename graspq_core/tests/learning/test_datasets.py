@@ -4,7 +4,7 @@ import pytest
 
 from graspq_core.errors import InputError
 from graspq_core.learning import datasets
-from graspq_core.learning.labels import rff_labels
+from graspq_core.labels import table_labels
 from graspq_core.learning.synthetic import synthetic_campaign
 
 
@@ -117,7 +117,7 @@ def test_labels_recomputed_after_filtering(syn_table):
     group = fragile['group_id'].iloc[0]
     only_success = syn_table[(syn_table['group_id'] == group) & (syn_table['score'] == 'SUCCESS')]
     assert set(datasets.prepare(only_success)['group_label']) == {'ROBUST'}
-    assert rff_labels(syn_table).tolist() == syn_table['group_label'].tolist()
+    assert table_labels(syn_table).tolist() == syn_table['group_label'].tolist()
 
 
 def test_summary(syn_table):

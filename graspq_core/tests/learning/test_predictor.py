@@ -3,7 +3,7 @@ import pytest
 
 from graspq_core.errors import InputError
 from graspq_core.learning import datasets
-from graspq_core.learning.labels import CLASSES
+from graspq_core.constants import CLASSES
 from graspq_core.learning.predictor import GraspSuccessPredictor
 
 

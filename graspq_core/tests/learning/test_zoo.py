@@ -3,7 +3,7 @@ import pytest
 
 from graspq_core.errors import InputError
 from graspq_core.learning import datasets, splits, zoo
-from graspq_core.learning.labels import binary_labels
+from graspq_core.labels import binary_labels
 
 
 @pytest.fixture(scope='module')

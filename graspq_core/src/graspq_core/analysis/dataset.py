@@ -9,12 +9,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from graspq_core.constants import METRIC_NAMES
 from graspq_core.errors import InputError
-
-try:  # the metrics package owns the canonical tuple; keep working before it lands
-    from graspq_core.metrics import METRIC_NAMES
-except ImportError:  # pragma: no cover - depends on the build order of the packages
-    METRIC_NAMES = ('QA1', 'QA2', 'QA3', 'QB1', 'QB2', 'QB3', 'QC1', 'QC2', 'QD1', 'QD2')
 
 #: Columns carried along with the metrics when a table has them.
 ID_COLUMNS = ('object_id', 'hand', 'candidate_id', 'status', 'force_closure')

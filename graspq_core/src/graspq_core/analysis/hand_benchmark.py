@@ -1,7 +1,7 @@
 """Hand benchmark: compare hands by metric statistics, sensitivity, feasibility and predicted
 Robust / Fragile / Futile shares (thesis 6.2 Tables 6.1-6.8, 6.4 Table 6.14 and Fig. 6.6).
 
-Per hand and object, :func:`graspq_core.generate.generate_table` generates and closes the
+Per hand and object, :func:`graspq_core.candidate_table.generate_table` generates and closes the
 candidates (all cores, resumable tables under ``OUT/tables/<hand>/<object>/candidates.csv``).
 Per hand:
 
@@ -24,12 +24,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from graspq_core.analysis.dataset import METRIC_NAMES
+from graspq_core.constants import CLASSES as CLASS_NAMES
+from graspq_core.constants import INDEPENDENT_METRICS, METRIC_NAMES
 from graspq_core.errors import InputError
 
-#: The seven independent metrics of thesis Table 5.1, which chapter 6 tabulates per hand.
-INDEPENDENT_METRICS = ('QA1', 'QB1', 'QB2', 'QB3', 'QC2', 'QD1', 'QD2')
-CLASS_NAMES = ('ROBUST', 'FRAGILE', 'FUTILE')
 COUNT_COLUMNS = ('candidates', 'in_collision', 'no_contact', 'with_contact', 'force_closure')
 
 
@@ -141,7 +139,7 @@ def benchmark_hands(hands, objects, out_dir, candidates=100, seed=0, jobs=None, 
     from graspq_core.analysis.threshold_files import read_threshold_file
     from graspq_core.analysis.variability import statistics_by_group
     from graspq_core.candidates import CandidateParams, generate_candidates
-    from graspq_core.generate import generate_table
+    from graspq_core.candidate_table import generate_table
     from graspq_core.hands import load_hand
     from graspq_core.objects import load_object
 
@@ -247,7 +245,7 @@ def write_benchmark_report(result, out_dir, title='Hand benchmark', extra_text=N
     dict, JSON-ready summary (``report`` is the path of report.md)
     """
     from graspq_core.analysis import hand_plots
-    from graspq_core.analysis.pipeline import clean
+    from graspq_core.analysis.runners import clean
     from graspq_core.analysis.report import Report
 
     out = Path(out_dir)

@@ -99,7 +99,7 @@ def write_sweep_report(designs, result, best, grid, out_dir, base_name):
     """
     from graspq_core.analysis import hand_plots
     from graspq_core.analysis.hand_benchmark import write_benchmark_report
-    from graspq_core.analysis.pipeline import clean
+    from graspq_core.analysis.runners import clean
     from graspq_core.analysis.report import Report
 
     out = Path(out_dir)

@@ -15,10 +15,10 @@ import math
 import numpy as np
 
 from graspq_core.errors import InputError
-from graspq_core.types import PROTOCOL_STEPS, SCORES, Contact, ExperimentalGrasp, Pose
+from graspq_core.constants import METRIC_NAMES, PROTOCOL_STEPS, SCORES
+from graspq_core.types import Contact, ExperimentalGrasp, Pose
 
 EXPERIMENTAL_GRASP = 'graspq_msgs/msg/ExperimentalGrasp'
-METRIC_NAMES = ('QA1', 'QA2', 'QA3', 'QB1', 'QB2', 'QB3', 'QC1', 'QC2', 'QD1', 'QD2')
 
 
 def seconds_to_ns(seconds):

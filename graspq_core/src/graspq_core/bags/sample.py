@@ -7,9 +7,9 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from graspq_core.bags.writer import TryStream
+from graspq_core.constants import METRIC_NAMES
 from graspq_core.types import Contact, ExperimentalGrasp, Pose
 
-METRIC_NAMES = ('QA1', 'QA2', 'QA3', 'QB1', 'QB2', 'QB3', 'QC1', 'QC2', 'QD1', 'QD2')
 BARRETT_JOINTS = ('bh_j11_joint', 'bh_j12_joint', 'bh_j22_joint', 'bh_j32_joint',
                   'bh_j13_joint', 'bh_j23_joint', 'bh_j33_joint', 'bh_j21_joint')
 TRY_SECONDS = 15.0

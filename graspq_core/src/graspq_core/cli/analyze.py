@@ -20,7 +20,7 @@ def _print_summary(args, summary, lines):
 def _variability(args):
     from graspq_core.analysis.dataset import load_metric_table
     from graspq_core.analysis.distributions import DEFAULT_FAMILIES
-    from graspq_core.analysis.pipeline import run_variability
+    from graspq_core.analysis.runners import run_variability
     families = tuple(args.families.split(',')) if args.families else DEFAULT_FAMILIES
     frame = load_metric_table(args.data)
     summary = run_variability(frame, args.out, families, args.fit_samples, args.seed, args.by)
@@ -33,7 +33,7 @@ def _variability(args):
 
 def _correlation(args):
     from graspq_core.analysis.dataset import load_metric_table
-    from graspq_core.analysis.pipeline import run_correlation
+    from graspq_core.analysis.runners import run_correlation
     frame = load_metric_table(args.data)
     summary = run_correlation(frame, args.out, args.cut, args.method)
     groups = [g for g in summary['groups'] if len(g) > 1]
@@ -70,7 +70,7 @@ def _thresholds(args):
 
 def _sensitivity(args):
     import numpy as np
-    from graspq_core.analysis.pipeline import write_sensitivity_report
+    from graspq_core.analysis.runners import write_sensitivity_report
     from graspq_core.analysis.sensitivity import run_sensitivity
     from graspq_core.hands import load_hand
     from graspq_core.objects import load_object

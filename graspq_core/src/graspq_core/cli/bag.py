@@ -29,11 +29,13 @@ def _info(args):
 
 def _export(args):
     from graspq_core.bags import read_tries
-    from graspq_core.datasets_io import rff_labels, try_row, write_tries_csv
+    from graspq_core.datasets_io import try_row, write_tries_csv
+    from graspq_core.labels import record_labels
 
     tries = read_tries(args.bag)
-    rows = [try_row(r, cluster_label=c, group_label=g) for r, c, g in
-            zip(tries, rff_labels(tries, 'cluster_id'), rff_labels(tries, 'group_id'))]
+    clusters, groups = record_labels(tries, 'cluster_id'), record_labels(tries, 'group_id')
+    rows = [try_row(r, cluster_label=clusters[r.cluster_id], group_label=groups[r.group_id])
+            for r in tries]
     write_tries_csv(rows, args.out)
     print(f'{len(tries)} tries -> {args.out}', file=sys.stderr)
     return 0

@@ -1,32 +1,52 @@
-"""``graspq bench NAME``: benchmarks (speed and memory targets live here, not in unit tests).
+"""``graspq bench NAME``: benchmarks (speed and memory targets live there, not in unit tests).
 
-Each entry of :data:`BENCHES` maps a name to ``'module:function'``; the function takes the parsed
-namespace and returns an exit status. Modules are imported only when their bench runs.
+The benchmarks are the ``graspq_bench`` package of the source checkout (``bench/``), installed
+next to graspq_core by ``tools/setup.sh``; they are not part of the library.
 """
 
+import argparse
 import importlib
 
-BENCHES = {
-    'learning': 'graspq_core.learning.bench:run',
-    'analysis': 'graspq_core.analysis.bench:run',
-    'candidates': 'graspq_core.candidates:bench',
-    'metrics': 'graspq_core.metrics.bench:run',
-    'bags': 'graspq_core.bags.bench:run',
-    'closure': 'graspq_core.closure_bench:run',
-    'execute': 'graspq_core.execution.bench:run',
-    'hands': 'graspq_core.analysis.hand_bench:run',
-}
+from graspq_core.errors import InputError
+
+
+def _benches():
+    try:
+        from graspq_bench import BENCHES
+    except ImportError:
+        return None
+    return BENCHES
 
 
 def _run(args):
-    module_name, func_name = BENCHES[args.bench].split(':')
-    return getattr(importlib.import_module(module_name), func_name)(args)
+    benches = _benches()
+    if benches is None:
+        raise InputError('the benchmarks come with the source checkout: '
+                         'pip install -e bench (tools/setup.sh does)')
+    if args.bench not in benches:
+        raise InputError(f'unknown benchmark {args.bench!r} (known: {", ".join(benches)})')
+    module = importlib.import_module(f'graspq_bench.{benches[args.bench]}')
+    parser = argparse.ArgumentParser(prog=f'graspq bench {args.bench}')
+    parser.add_argument('--json', action='store_true', default=args.json)
+    parser.add_argument('--seconds', type=float, default=args.seconds)
+    if hasattr(module, 'add_arguments'):
+        module.add_arguments(parser)
+    extra = parser.parse_args(args.options)
+    for key, value in vars(extra).items():
+        setattr(args, key, value)
+    return module.run(args)
 
 
 def register(subparsers):
-    parser = subparsers.add_parser('bench', help='run a benchmark and print its figures')
-    parser.add_argument('bench', choices=sorted(BENCHES) or ['none'], help='which benchmark')
+    benches = _benches() or {}
+    parser = subparsers.add_parser(
+        'bench', help='run a benchmark and print its figures',
+        description='Benchmarks: ' + (', '.join(benches) or 'none installed (pip install -e bench)')
+        + '. Options after NAME go to that benchmark.')
+    parser.add_argument('bench', metavar='NAME', help='which benchmark')
     parser.add_argument('--json', action='store_true', help='print the figures as JSON')
     parser.add_argument('--seconds', type=float, default=None,
                         help='time budget per measured stage (default: the bench decides)')
+    parser.add_argument('options', nargs=argparse.REMAINDER,
+                        help="the benchmark's own options")
     parser.set_defaults(func=_run)

@@ -11,7 +11,7 @@ def _split(text):
 
 
 def _run(args):
-    from graspq_core.execution.campaigns import run_campaigns
+    from graspq_core.execution.campaign_grid import run_campaigns
     from graspq_core.execution.clusters import StopRule
     from graspq_core.objects import list_objects
     objects = _split(args.objects)

@@ -1,4 +1,4 @@
-"""``graspq execute``: run the ten-step lift protocol on selected candidates (issue 5)."""
+"""``graspq execute``: run the ten-step lift protocol on selected candidates."""
 
 import json
 import sys

@@ -20,7 +20,7 @@ def _params(args):
 
 
 def _generate(args):
-    from graspq_core.generate import generate_table
+    from graspq_core.candidate_table import generate_table
     if args.max is not None and args.max < 1:
         raise InputError(f'--max must be at least 1, got {args.max}')
     if args.jobs is not None and args.jobs < 1:

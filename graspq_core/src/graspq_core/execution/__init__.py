@@ -3,7 +3,7 @@
 * :mod:`.world` - the pybullet scene (table, KUKA iiwa, hand on its flange, free object)
 * :mod:`.arm` - inverse kinematics, reach check, positioning noise, motions
 * :mod:`.protocol` - one try, step by step, with its score and reason code
-* :mod:`.clusters` - tries per cluster, stopping rule, Robust / Fragile / Futile
+* :mod:`.clusters` - tries per cluster and the stopping rule (labels: :mod:`graspq_core.labels`)
 * :mod:`.campaign` - selection, parallel clusters, try table and bag
 
 Conventions and defaults: ``docs/execution.md`` and ``config.yaml`` next to this file.
@@ -11,14 +11,12 @@ Conventions and defaults: ``docs/execution.md`` and ``config.yaml`` next to this
 
 from graspq_core.execution.arm import ArmKinematics
 from graspq_core.execution.campaign import CampaignSpec, run_campaign
-from graspq_core.execution.clusters import (ClusterSummary, StopRule, group_labels, label,
-                                            majority, run_cluster, summarize)
+from graspq_core.execution.clusters import StopRule, run_cluster
 from graspq_core.execution.config import load_config
 from graspq_core.execution.handmade import top_down_candidate, upright_orientation
 from graspq_core.execution.protocol import REASONS, TryResult, feasible, run_try
 from graspq_core.execution.world import World, gravity_in_object
 
-__all__ = ['ArmKinematics', 'CampaignSpec', 'ClusterSummary', 'REASONS', 'StopRule', 'TryResult',
-           'World', 'feasible', 'gravity_in_object', 'group_labels', 'label', 'load_config',
-           'majority', 'run_campaign', 'run_cluster', 'run_try', 'summarize',
-           'top_down_candidate', 'upright_orientation']
+__all__ = ['ArmKinematics', 'CampaignSpec', 'REASONS', 'StopRule', 'TryResult', 'World',
+           'feasible', 'gravity_in_object', 'load_config', 'run_campaign', 'run_cluster',
+           'run_try', 'top_down_candidate', 'upright_orientation']

@@ -34,12 +34,13 @@ from pathlib import Path
 
 import numpy as np
 
+from graspq_core.constants import METRIC_NAMES
 from graspq_core.errors import InputError
 from graspq_core.execution import worker
-from graspq_core.execution.clusters import StopRule, group_labels, label
+from graspq_core.execution.clusters import StopRule
+from graspq_core.labels import count_labels, label, labels_by
 from graspq_core.types import Pose
 
-METRIC_NAMES = ('QA1', 'QA2', 'QA3', 'QB1', 'QB2', 'QB3', 'QC1', 'QC2', 'QD1', 'QD2')
 SELECTIONS = ('best', 'random', 'stratified')
 
 
@@ -131,7 +132,7 @@ def candidates_from_table(path, hand):
     list of (Candidate, dict metric -> value, dict metric_n -> value)
     """
     from graspq_core.candidates import Candidate
-    from graspq_core.generate import read_table
+    from graspq_core.candidate_table import read_table
     rows = read_table(path)
     need = ['candidate_id', 'status', 'preshape_index'] + \
         [f'pose_{k}' for k in ('x', 'y', 'z', 'qx', 'qy', 'qz', 'qw')]
@@ -252,7 +253,7 @@ def _cell(value):
 def _candidate_entries(spec, hand):
     if spec.candidates_path:
         return candidates_from_table(spec.candidates_path, hand)
-    from graspq_core.generate import generate_table
+    from graspq_core.candidate_table import generate_table
     out = spec.table_dir
     summary = generate_table(dict(spec.object_spec), spec.hand, out, max_candidates=spec.generate,
                              seed=spec.seed, jobs=spec.jobs)
@@ -348,8 +349,7 @@ def run_campaign(spec, progress=True):
             writer.close()
     execution_s = time.perf_counter() - exec_start
     rows = read_tries_csv(str(table)) if table.exists() else []
-    records = [_Row(r) for r in rows]
-    groups = group_labels(records)
+    groups = labels_by((r['group_id'] for r in rows), (r['score'] for r in rows))
     for row in rows:
         row['group_label'] = groups.get(row['group_id'], '')
     if rows:
@@ -362,8 +362,8 @@ def run_campaign(spec, progress=True):
             'candidates_total': len(entries), 'clusters': len(tasks),
             'clusters_skipped': len(done), 'tries': tries, 'scores': counts,
             'not_valid_share': counts['UNKNOWN'] / tries if tries else 0.0,
-            'cluster_labels': _count(clusters_seen.values()),
-            'group_labels': _count(groups.values()),
+            'cluster_labels': count_labels(clusters_seen.values()),
+            'group_labels': count_labels(groups.values()),
             'elapsed_s': elapsed, 'execution_s': execution_s, 'sim_s': sim_s,
             'sim_per_wall': sim_s / execution_s if execution_s > 0 and tries else 0.0,
             'table': str(table), 'bag': None if spec.bag is None else str(spec.bag)}
@@ -393,21 +393,6 @@ def _on_timeline(result, clock, gap=1.0):
         stream = {key: [(t + delta,) + tuple(rest) for t, *rest in values]
                   for key, values in result.stream.items()}
     return record, stream
-
-
-def _count(labels):
-    out = {}
-    for value in labels:
-        out[value or 'UNLABELED'] = out.get(value or 'UNLABELED', 0) + 1
-    return out
-
-
-class _Row:
-    """A tries.csv row seen as a record by :func:`group_labels`."""
-
-    def __init__(self, row):
-        self.group_id = row['group_id']
-        self.score = row['score']
 
 
 def summary_json(summary):

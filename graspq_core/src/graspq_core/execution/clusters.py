@@ -1,7 +1,8 @@
-"""Clusters of tries (thesis 5.5.1-5.5.2) and their Robust / Fragile / Futile labels (thesis 5.6).
+"""Clusters of tries (thesis 5.5.1-5.5.2): when a cluster has enough tries, and running them.
 
 A *cluster* is the tries of one candidate under one gravity vector (object orientation) and one
 object variant; a *group* is all the tries of one candidate, over variants and orientations.
+Their ids and labels are :mod:`graspq_core.constants` and :mod:`graspq_core.labels`.
 
 Stopping rule (thesis 5.5.2: "if we get three trials with the same result we stop"; a cluster has
 3 to 5 experimental grasps): tries continue until one score has been seen ``stop_equal`` times or
@@ -12,13 +13,10 @@ whose first ``give_up`` attempts are all Not valid (the candidate is not feasibl
 """
 
 from collections import Counter
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
-import numpy as np
-
+from graspq_core.constants import VALID_SCORES as VALID
 from graspq_core.errors import InputError
-
-VALID = ('SUCCESS', 'FAIL')
 
 
 @dataclass
@@ -82,84 +80,6 @@ class StopRule:
         if len(valid) >= self.min_valid and max(Counter(valid).values()) >= self.equal:
             return True
         return False
-
-
-def label(scores):
-    """Robust / Fragile / Futile of a set of try scores (thesis 5.6); UNKNOWN tries are ignored.
-
-    Returns
-    -------
-    'ROBUST' (all SUCCESS), 'FUTILE' (all FAIL), 'FRAGILE' (both) or '' (no valid try)
-    """
-    valid = {s for s in scores if s in VALID}
-    if not valid:
-        return ''
-    if valid == {'SUCCESS'}:
-        return 'ROBUST'
-    if valid == {'FAIL'}:
-        return 'FUTILE'
-    return 'FRAGILE'
-
-
-def majority(scores):
-    """Most frequent valid score; a tie (possible only when a cluster ran out of attempts) counts
-    as 'FAIL', since the grasp did not hold reliably; 'UNKNOWN' when there is no valid try."""
-    counts = Counter(s for s in scores if s in VALID)
-    if not counts:
-        return 'UNKNOWN'
-    if counts['SUCCESS'] > counts['FAIL']:
-        return 'SUCCESS'
-    return 'FAIL'
-
-
-@dataclass
-class ClusterSummary:
-    """A cluster's average grasp (thesis 5.5.1): mean metrics and majority score of its tries.
-
-    cluster_id, group_id, candidate_id : str
-    n_tries, n_valid : int
-    scores : list of str, in try order
-    score : majority score; label : cluster label
-    metrics : dict name -> mean over valid tries (NaN-aware; NaN when none)
-    gravity : (3,) float, mean gravity vector of the tries (object frame)
-    """
-
-    cluster_id: str
-    group_id: str
-    candidate_id: str
-    n_tries: int
-    n_valid: int
-    scores: list
-    score: str
-    label: str
-    metrics: dict = field(default_factory=dict)
-    gravity: np.ndarray = None
-
-
-def summarize(records):
-    """The :class:`ClusterSummary` of one cluster's ExperimentalGrasp records."""
-    if not records:
-        raise InputError('a cluster needs at least one try')
-    first = records[0]
-    scores = [r.score for r in records]
-    valid = [r for r in records if r.score in VALID]
-    names = sorted({name for r in records for name in r.metrics})
-    metrics = {}
-    for name in names:
-        values = np.array([r.metrics.get(name, np.nan) for r in valid], dtype=float)
-        finite = values[np.isfinite(values)]
-        metrics[name] = float(finite.mean()) if len(finite) else float('nan')
-    gravity = np.mean([np.asarray(r.gravity, float) for r in records], axis=0)
-    return ClusterSummary(first.cluster_id, first.group_id, first.candidate_id, len(records),
-                          len(valid), scores, majority(scores), label(scores), metrics, gravity)
-
-
-def group_labels(records):
-    """dict group_id -> label over all the group's tries (weights and gravity vectors)."""
-    by_group = {}
-    for r in records:
-        by_group.setdefault(r.group_id, []).append(r.score)
-    return {g: label(s) for g, s in by_group.items()}
 
 
 def run_cluster(run_one, rule):

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from graspq_core import constants
 from graspq_core.closure import ClosureSettings, close_hand
 from graspq_core.errors import GraspqError
 from graspq_core.execution.arm import follow, noisy_matrix, pose_error, settle
@@ -267,11 +268,13 @@ def _run(world, kin, candidate, orientation_id, rng, stream_rng, try_index, ids,
     mh = world.mhand
     q_open = mh.configuration(candidate.preshape)
     ids = dict(ids or {})
-    cluster_id = ids.get('cluster_id', f'{candidate.id}/o{orientation_id}/{obj.variant}')
+    cluster_id = ids.get('cluster_id', constants.cluster_id(candidate.id, orientation_id,
+                                                           obj.variant))
     rest = world.resting_pose(orientation_id)
     record = ExperimentalGrasp(
-        try_id=ids.get('try_id', f'{cluster_id}/t{try_index}'), candidate_id=candidate.id,
-        cluster_id=cluster_id, group_id=ids.get('group_id', candidate.id), try_index=try_index,
+        try_id=ids.get('try_id', constants.try_id(cluster_id, try_index)),
+        candidate_id=candidate.id, cluster_id=cluster_id,
+        group_id=ids.get('group_id', constants.group_id(candidate.id)), try_index=try_index,
         object_id=obj.id, variant=obj.variant, hand=hand.name, object_mass=float(obj.mass),
         object_volume=float(obj.volume), orientation_id=int(orientation_id),
         gravity=gravity_in_object(rest), estimated_object_pose=_pose(rest),

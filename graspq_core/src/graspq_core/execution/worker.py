@@ -9,6 +9,7 @@ import zlib
 
 import numpy as np
 
+from graspq_core import constants
 from graspq_core.execution.arm import ArmKinematics
 from graspq_core.execution.clusters import run_cluster
 from graspq_core.execution.config import load_config
@@ -47,7 +48,8 @@ def try_seed(seed, cluster_id, try_index):
 
 def cluster_ids(candidate_id, orientation_id, variant):
     """(cluster_id, group_id) of a candidate under an orientation and variant (contracts.md)."""
-    return f'{candidate_id}/o{int(orientation_id)}/{variant}', candidate_id
+    return (constants.cluster_id(candidate_id, orientation_id, variant),
+            constants.group_id(candidate_id))
 
 
 def run_cluster_task(task):
@@ -69,7 +71,7 @@ def run_cluster_task(task):
 
     def one(index):
         ids = {'cluster_id': cluster_id, 'group_id': group_id,
-               'try_id': f'{cluster_id}/t{index}'}
+               'try_id': constants.try_id(cluster_id, index)}
         return run_try(world, kin, cand, task['orientation_id'],
                        try_seed(task['seed'], cluster_id, index), index, ids,
                        record_stream=record_stream)

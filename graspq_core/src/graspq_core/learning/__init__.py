@@ -6,7 +6,7 @@ The main entry points are :class:`GraspSuccessPredictor`, :func:`load_model`, :f
 """
 
 from graspq_core.learning.datasets import SIGNALS, load_tries, prepare
-from graspq_core.learning.labels import CLASSES, FRAGILE, FUTILE, ROBUST
+from graspq_core.constants import CLASSES, FRAGILE, FUTILE, ROBUST
 from graspq_core.learning.persistence import (default_model_path, load_default_predictor,
                                               load_model, save_model)
 from graspq_core.learning.predictor import GraspSuccessPredictor

@@ -20,9 +20,10 @@ import numpy as np
 import pandas as pd
 
 from graspq_core.errors import InputError
-from graspq_core.learning.labels import FAIL, SUCCESS, rff_labels
+from graspq_core import labels
+from graspq_core.constants import FAIL, INDEPENDENT_METRICS, METRIC_NAMES, SUCCESS
 
-QM = ('QA1', 'QB1', 'QB2', 'QB3', 'QC2', 'QD1', 'QD2')
+QM = INDEPENDENT_METRICS
 OBJECT_FEATURES = ('object_volume', 'object_mass')
 GRAVITY_FEATURES = ('gravity_x', 'gravity_y', 'gravity_z')
 SIGNALS = {
@@ -31,7 +32,6 @@ SIGNALS = {
     'QMG': QM + GRAVITY_FEATURES,
     'QMOG': QM + OBJECT_FEATURES + GRAVITY_FEATURES,
 }
-ALL_METRICS = ('QA1', 'QA2', 'QA3', 'QB1', 'QB2', 'QB3', 'QC1', 'QC2', 'QD1', 'QD2')
 ID_COLUMNS = ('try_id', 'cluster_id', 'group_id', 'candidate_id', 'object_id', 'hand')
 REQUIRED = ID_COLUMNS + ('score',) + OBJECT_FEATURES + GRAVITY_FEATURES + QM
 VIEWS = ('FS', 'CS', 'SS', 'GS', 'OGS')
@@ -104,8 +104,8 @@ def prepare(table, keep_unknown=False):
         raise InputError('try table has no SUCCESS or FAIL tries')
     for c in REQUIRED[len(ID_COLUMNS) + 1:]:
         table[c] = pd.to_numeric(table[c], errors='coerce').astype(float)
-    table['cluster_label'] = rff_labels(table, 'cluster_id')
-    table['group_label'] = rff_labels(table, 'group_id')
+    table['cluster_label'] = labels.table_labels(table, 'cluster_id')
+    table['group_label'] = labels.table_labels(table, 'group_id')
     return table
 
 
@@ -138,7 +138,7 @@ def feature_matrix(table, features='QM', source='try'):
         raise InputError(f"source must be 'try' or 'candidate', got {source!r}")
     columns = []
     for name in names:
-        column = f'cand_{name}' if source == 'candidate' and name in ALL_METRICS else name
+        column = f'cand_{name}' if source == 'candidate' and name in METRIC_NAMES else name
         if column not in table.columns:
             raise InputError(f'try table has no column {column}')
         columns.append(column)
@@ -146,30 +146,14 @@ def feature_matrix(table, features='QM', source='try'):
 
 
 def average_grasps(table):
-    """SS view: one row per cluster with mean numeric columns and the majority score.
+    """SS view: one row per cluster with mean numeric columns and the majority score
+    (:func:`graspq_core.labels.average_grasps`; ties score FAIL).
 
     Returns
     -------
-    ss : DataFrame, one row per ``cluster_id``; ``n_tries`` counts its tries. Ties score FAIL,
-      the conservative reading of "most frequent" for an even number of tries.
+    ss : DataFrame, one row per ``cluster_id``; ``n_tries`` counts its tries
     """
-    table = prepare(table)
-    numeric = [c for c in table.columns if c not in ID_COLUMNS and c != 'cluster_id'
-               and pd.api.types.is_numeric_dtype(table[c]) and table[c].dtype != bool]
-    grouped = table.groupby('cluster_id', sort=False)
-    ss = grouped[numeric].mean()
-    first = grouped[[c for c in table.columns if c not in numeric and c != 'cluster_id']].first()
-    success_rate = (table['score'] == SUCCESS).groupby(table['cluster_id'], sort=False).mean()
-    ss = first.join(ss)
-    ss['score'] = np.where(success_rate > 0.5, SUCCESS, FAIL)
-    ss['n_tries'] = grouped.size()
-    ss = ss.reset_index()
-    ss['try_id'] = ss['cluster_id']
-    # labels of the average grasp are those of its tries, not of the averaged rows
-    ss['cluster_label'] = ss['cluster_id'].map(
-        table.groupby('cluster_id')['cluster_label'].first())
-    ss['group_label'] = ss['cluster_id'].map(table.groupby('cluster_id')['group_label'].first())
-    return ss
+    return labels.average_grasps(prepare(table), id_columns=ID_COLUMNS)
 
 
 def _gravity_keys(table, decimals=3):

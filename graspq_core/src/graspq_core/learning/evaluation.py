@@ -21,7 +21,8 @@ from sklearn import metrics as skm
 
 from graspq_core.errors import InputError
 from graspq_core.learning import datasets, splits, zoo
-from graspq_core.learning.labels import CLASSES, FRAGILE, ROBUST, binary_labels
+from graspq_core.constants import CLASSES, FRAGILE, METRIC_NAMES, ROBUST
+from graspq_core.labels import binary_labels
 
 
 def _nan_if(condition, fn):
@@ -175,7 +176,7 @@ class ThresholdRule:
         return rule
 
 
-def fit_single_metric_rules(table, source='try', metrics=datasets.ALL_METRICS):
+def fit_single_metric_rules(table, source='try', metrics=METRIC_NAMES):
     """One :class:`ThresholdRule` per metric column present in ``table``, fitted on its success.
 
     Returns

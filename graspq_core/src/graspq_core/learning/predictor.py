@@ -10,7 +10,7 @@ Four sub-models are fitted on a try table, each a classifier from :mod:`graspq_c
 - ``three``: direct three-class model.
 
 Two-step class probabilities: P(F) = p1, P(R) = (1 - p1) p2, P(Fu) = (1 - p1)(1 - p2), columns in
-:data:`graspq_core.learning.labels.CLASSES` order (ROBUST, FRAGILE, FUTILE).
+:data:`graspq_core.constants.CLASSES` order (ROBUST, FRAGILE, FUTILE).
 """
 
 import datetime
@@ -23,7 +23,7 @@ from sklearn.dummy import DummyClassifier
 
 from graspq_core.errors import InputError
 from graspq_core.learning import datasets, evaluation, splits, zoo
-from graspq_core.learning.labels import CLASSES
+from graspq_core.constants import CLASSES
 
 TASKS = ('binary', 'fragile', 'robust', 'three')
 AUTO_CANDIDATES = ('logreg', 'knn', 'tree', 'svm', 'mlp')

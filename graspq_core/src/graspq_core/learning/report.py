@@ -14,7 +14,8 @@ import numpy as np
 from sklearn.metrics import roc_auc_score
 
 from graspq_core.learning import datasets, evaluation, splits, zoo
-from graspq_core.learning.labels import CLASSES, FAIL, SUCCESS, binary_labels
+from graspq_core.constants import CLASSES, FAIL, METRIC_NAMES, SUCCESS
+from graspq_core.labels import binary_labels
 from graspq_core.learning.persistence import _clean, _json_default
 from graspq_core.learning.predictor import GraspSuccessPredictor
 
@@ -41,7 +42,7 @@ def markdown_table(header, rows):
     return '\n'.join(lines)
 
 
-def plot_histograms(table, out_dir, metrics=datasets.ALL_METRICS, bins=20):
+def plot_histograms(table, out_dir, metrics=METRIC_NAMES, bins=20):
     """One PNG per metric: its distribution over stable (SUCCESS) and unstable (FAIL) tries.
 
     Returns

@@ -23,9 +23,9 @@ import numpy as np
 import pandas as pd
 
 from graspq_core.errors import InputError
-from graspq_core.learning.labels import rff_labels
+from graspq_core.constants import METRIC_NAMES as METRICS
+from graspq_core.labels import table_labels
 
-METRICS = ('QA1', 'QA2', 'QA3', 'QB1', 'QB2', 'QB3', 'QC1', 'QC2', 'QD1', 'QD2')
 # thesis Table 4.3 P10 / P90, used to draw plausible values and to normalise
 _P10 = dict(QA1=0.0398, QA2=0.0671, QA3=0.0267, QB1=0.2764, QB2=0.0237, QB3=0.2648, QC1=0.0,
             QC2=0.0013, QD1=0.2116, QD2=0.0)
@@ -128,8 +128,8 @@ def synthetic_campaign(n_objects=6, hands=('barrett', 'sdh'), candidates_per_obj
                                 row['physics_success_rate'] = physics_rate
                             rows.append(row)
     table = pd.DataFrame(rows)
-    table['cluster_label'] = rff_labels(table, 'cluster_id')
-    table['group_label'] = rff_labels(table, 'group_id')
+    table['cluster_label'] = table_labels(table, 'cluster_id')
+    table['group_label'] = table_labels(table, 'group_id')
     return table
 
 

@@ -12,9 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
+from graspq_core.constants import METRIC_NAMES
 from graspq_core.errors import InputError
 
-METRIC_NAMES = ('QA1', 'QA2', 'QA3', 'QB1', 'QB2', 'QB3', 'QC1', 'QC2', 'QD1', 'QD2')
 GRADES = ('bad', 'fair', 'good', 'great')
 METHODS = ('percentiles', 'range', 'mean_std')
 FORMAT = 'graspq-thresholds/1'

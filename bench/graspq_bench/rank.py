@@ -1,33 +1,31 @@
-"""RankGrasps latency through the ROS service vs the same pipeline in-process (issue 7).
+"""``graspq bench rank``: RankGrasps latency through the ROS service vs the same pipeline
+in-process (needs ROS: run it from ``source env.sh``).
 
 Starts the suite (`graspq up`), calls /graspq/rank_grasps REPEAT times for N candidates, then runs
 GraspPipeline.rank in this process on the same request; prints both and the ROS overhead.
 """
 
-import argparse
 import json
 import os
 import statistics
-import sys
 import threading
 import time
 
 
-def main():
-    p = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+def add_arguments(p):
     p.add_argument('--object', default='bottle')
     p.add_argument('--hand', default='barrett')
     p.add_argument('--candidates', type=int, default=200)
     p.add_argument('--repeat', type=int, default=3)
     p.add_argument('--model', default='', help="model directory ('' = shipped default)")
-    p.add_argument('--json', action='store_true')
-    args = p.parse_args()
 
+
+def run(args):
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
 
     from graspq_core.cli.up import start_suite, stop_suite
-    from graspq_core.pipeline import GraspPipeline
+    from graspq_core.ranking import GraspPipeline
     from graspq_msgs.srv import RankGrasps
     from graspq_nodes.success_predictor import load_predictor
 
@@ -35,7 +33,7 @@ def main():
              '-p', f'grasp_executor:hand:={args.hand}']
     if args.model:
         extra += ['-p', f'success_predictor:model:={args.model}']
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     procs = start_suite(log_dir=os.path.join(root, 'log', 'bench_rank'), extra_args=extra,
                         nodes=('object_tracker', 'candidate_generator', 'metric_evaluator',
                                'success_predictor', 'grasp_ranker', 'grasp_executor'))
@@ -98,7 +96,3 @@ def main():
               f"service {out['ros_service_s']:.2f} s, in-process {out['in_process_s']:.2f} s, "
               f"ROS overhead {100 * out['ros_overhead']:+.1f} % (median of {args.repeat})")
     return 0
-
-
-if __name__ == '__main__':
-    sys.exit(main())

@@ -1,7 +1,7 @@
 """`make bench`: run every benchmark and write the figures to bench/results.md (and .json).
 
-Speed targets live here, not in unit tests. Each core bench runs as `graspq bench NAME --json`;
-the RankGrasps latency bench needs ROS and runs the node suite.
+Speed targets live here, not in unit tests. Each bench runs as `graspq bench NAME --json` in its
+own process; the RankGrasps latency bench (`rank`) needs ROS and runs the node suite.
 """
 
 import json
@@ -11,8 +11,8 @@ import subprocess
 import sys
 import time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-CORE = ('metrics', 'candidates', 'closure', 'execute', 'bags', 'learning', 'analysis', 'hands')
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from graspq_bench import BENCHES
 
 
 def run(argv, timeout=1800):
@@ -28,7 +28,7 @@ def run(argv, timeout=1800):
 
 
 def main():
-    names = sys.argv[1:] or list(CORE) + ['rank']
+    names = sys.argv[1:] or list(BENCHES)
     graspq = os.path.join(os.path.dirname(sys.executable), 'graspq')
     previous = os.path.join(ROOT, 'bench', 'results.json')
     results = {}
@@ -37,11 +37,7 @@ def main():
             results = json.load(f)['results']
     for name in names:
         print(f'[bench] {name} ...', file=sys.stderr, flush=True)
-        if name == 'rank':
-            results[name] = run([sys.executable, os.path.join(ROOT, 'tools', 'bench_rank.py'),
-                                 '--json'])
-        else:
-            results[name] = run([graspq, 'bench', name, '--json'])
+        results[name] = run([graspq, 'bench', name, '--json'])
         print(f'[bench] {name}: rc={results[name]["rc"]} {results[name]["elapsed_s"]:.0f} s',
               file=sys.stderr)
     os.makedirs(os.path.join(ROOT, 'bench'), exist_ok=True)
@@ -51,7 +47,7 @@ def main():
         json.dump({'meta': meta, 'results': results}, f, indent=2, default=str)
     with open(os.path.join(ROOT, 'bench', 'results.md'), 'w') as f:
         f.write(f"# Benchmark results\n\n{meta['date']}, {meta['cpus']} cores, Python "
-                f"{meta['python']}. Written by `make bench` (tools/bench_all.py).\n\n")
+                f"{meta['python']}. Written by `make bench` (bench/graspq_bench/run_all.py).\n\n")
         for name, r in results.items():
             f.write(f"## {name}\n\n`{' '.join(r['argv'])}` (rc {r['rc']}, "
                     f"{r['elapsed_s']:.0f} s)\n\n```json\n"

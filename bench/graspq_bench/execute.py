@@ -1,6 +1,6 @@
 """``graspq bench execute``: simulated seconds per wall second of one try, tries per hour.
 
-Target (issue 5): at least 30x real time on one core. One process, one world; the centred
+Target: at least 30x real time on one core. One process, one world; the centred
 top-down power grasp of the Barrett hand on the light box, run through all ten steps.
 """
 

@@ -17,9 +17,9 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
+from graspq_core.constants import METRIC_NAMES
 from graspq_core.errors import InputError
 
-METRIC_NAMES = ('QA1', 'QA2', 'QA3', 'QB1', 'QB2', 'QB3', 'QC1', 'QC2', 'QD1', 'QD2')
 COLUMNS = (['candidate_id', 'object_id', 'hand', 'status', 'n_contacts',
             'pose_x', 'pose_y', 'pose_z', 'pose_qx', 'pose_qy', 'pose_qz', 'pose_qw',
             'preshape_index', 'alpha', 'standoff', 'roll']

@@ -1,6 +1,6 @@
 """``graspq bench closure``: closed candidates per second on one core, Barrett and SDH on the bottle.
 
-Target (issue 4): at least 50 candidates per second per core. One process, one pybullet client;
+Target: at least 50 candidates per second per core. One process, one pybullet client;
 candidates come from the approach-ray generator (Table 4.2 defaults, seed 0) and are closed in
 turn until the time budget runs out (the first closing, which loads the meshes, is not timed).
 """

@@ -7,7 +7,7 @@ from scipy.spatial.transform import Rotation
 from graspq_core.errors import InputError
 from graspq_core.learning import GraspSuccessPredictor
 from graspq_core.learning.synthetic import synthetic_campaign
-from graspq_core.pipeline import GraspPipeline
+from graspq_core.ranking import GraspPipeline
 from graspq_core.types import Pose
 
 

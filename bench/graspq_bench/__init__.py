@@ -1,0 +1,20 @@
+"""graspq's benchmarks: speed and memory targets, kept outside the installed library.
+
+``graspq bench NAME`` runs one (``--json`` for machine-readable figures), ``make bench`` runs all
+of them and writes ``bench/results.md``. Each module has ``run(args) -> exit status`` and may have
+``add_arguments(parser)`` for options of its own; :data:`BENCHES` lists them in ``make bench``
+order. The package is installed (editable) by ``tools/setup.sh`` next to graspq_core.
+"""
+
+#: name -> module of this package
+BENCHES = {
+    'metrics': 'metrics',
+    'candidates': 'candidates',
+    'closure': 'closure',
+    'execute': 'execute',
+    'bags': 'bags',
+    'learning': 'learning',
+    'analysis': 'analysis',
+    'hands': 'hands',
+    'rank': 'rank',
+}
