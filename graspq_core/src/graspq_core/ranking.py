@@ -13,6 +13,7 @@ import numpy as np
 import pybullet as pb
 
 from graspq_core.errors import InputError
+from graspq_core.metrics.adapters import evaluate_contacts
 
 
 @dataclass
@@ -134,26 +135,16 @@ class GraspPipeline:
         results = []
         for candidate in candidates:
             try:
-                result = close_candidate(obj, self.hand(candidate.hand), candidate, client=client)
-                if friction and result.grasp is not None and result.grasp.contacts:
-                    result.metrics = self.metrics(obj, self.hand(candidate.hand), result.grasp,
-                                                  friction)
+                hand = self.hand(candidate.hand)
+                result = close_candidate(obj, hand, candidate, client=client)
+                if friction and result.status == 'ok':
+                    evaluated = evaluate_contacts(obj, hand, result.grasp.contacts,
+                                                  result.grasp.joints, friction)
+                    result.metrics = None if evaluated.error else evaluated
             except InputError as exc:
                 result = ClosureResult('error', None, None, 0, {'message': str(exc)})
             results.append(result)
         return results
-
-    @staticmethod
-    def metrics(obj, hand, grasp, friction=0.4):
-        """The ten metrics of a grasp with another friction coefficient."""
-        from graspq_core.metrics import evaluate_grasp
-        points = np.array([c.point for c in grasp.contacts], float)
-        normals = np.array([c.normal for c in grasp.contacts], float)
-        return evaluate_grasp(points, normals, obj.center, obj.distance_max,
-                              joints=grasp.joints or None,
-                              contact_joints=[tuple(c.joints) for c in grasp.contacts],
-                              area_max=hand.area_max, volume_max=hand.volume_max,
-                              friction=friction)
 
     @staticmethod
     def predict(predictor, feature_rows):

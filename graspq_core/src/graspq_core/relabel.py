@@ -16,8 +16,10 @@ import numpy as np
 import pybullet as pb
 
 from graspq_core import constants
+from graspq_core.constants import CONE_EDGES, FRICTION
 from graspq_core.errors import InputError
 from graspq_core.labels import count_labels, record_labels
+from graspq_core.metrics.adapters import evaluate_contacts
 
 _LOCAL = threading.local()
 
@@ -55,7 +57,8 @@ def joints_in_object_frame(hand, record):
     return joints
 
 
-def recompute_metrics(record, friction=0.4, cone_edges=8, pipeline=None, normalizer=None):
+def recompute_metrics(record, friction=FRICTION, cone_edges=CONE_EDGES, pipeline=None,
+                      normalizer=None):
     """A copy of ``record`` with its metrics recomputed from its recorded contacts.
 
     Parameters
@@ -65,7 +68,6 @@ def recompute_metrics(record, friction=0.4, cone_edges=8, pipeline=None, normali
     friction : float > 0, Coulomb coefficient; cone_edges : int >= 3
     pipeline : pipeline.GraspPipeline or None, for cached objects and hands
     """
-    from graspq_core.metrics import evaluate_grasp
     if not friction > 0:
         raise InputError(f'friction must be > 0, got {friction}')
     pipeline = pipeline or _default_pipeline()
@@ -73,35 +75,28 @@ def recompute_metrics(record, friction=0.4, cone_edges=8, pipeline=None, normali
                           ('light', 'heavy') else None)
     hand = pipeline.hand(record.hand)
     out = dataclasses.replace(record, metrics={}, metrics_normalized={}, force_closure=False)
-    if not record.contacts:
-        out.metrics = {n: float('nan') for n in _names()}
-        out.metrics_normalized = dict(out.metrics)
-        return out
-    joints = joints_in_object_frame(hand, record)
-    by_name = {j.name: i for i, j in enumerate(joints)}
-    contact_joints = []
-    for c in record.contacts:
-        chain = []
-        for j in c.joints or ():
-            name = record.joint_names[j] if isinstance(j, (int, np.integer)) else str(j)
-            if name in by_name:
-                chain.append(by_name[name])
-        contact_joints.append(tuple(chain))
-    result = evaluate_grasp(np.array([c.point for c in record.contacts], float),
-                            np.array([c.normal for c in record.contacts], float),
-                            np.asarray(obj.center, float), float(obj.distance_max),
-                            joints=joints, contact_joints=contact_joints,
-                            area_max=hand.area_max, volume_max=hand.volume_max,
-                            friction=friction, cone_edges=cone_edges)
+    joints = joints_in_object_frame(hand, record) if record.contacts else None
+    contacts = [dataclasses.replace(c, joints=_joint_indices(c, record, joints))
+                for c in record.contacts]
+    result = evaluate_contacts(obj, hand, contacts, joints, friction, cone_edges, normalizer)
     out.metrics, out.metrics_normalized = result.raw, result.normalized
+    if not record.contacts:
+        return out
     out.force_closure = bool(result.force_closure)
     out.normalization_id = record.normalization_id or 'thesis_p10_p90'
     return out
 
 
-def _names():
-    from graspq_core.metrics import METRIC_NAMES
-    return METRIC_NAMES
+def _joint_indices(contact, record, joints):
+    """The contact's joints as indices into ``joints`` (recorded as indices into the record's
+    joint names, or as names)."""
+    by_name = {j.name: i for i, j in enumerate(joints or ())}
+    chain = []
+    for j in contact.joints or ():
+        name = record.joint_names[j] if isinstance(j, (int, np.integer)) else str(j)
+        if name in by_name:
+            chain.append(by_name[name])
+    return tuple(chain)
 
 
 def _default_pipeline():
@@ -111,7 +106,8 @@ def _default_pipeline():
     return _LOCAL.pipeline
 
 
-def relabel_bag(bag, out_bag, model=None, friction=0.4, cone_edges=8, table=None, progress=True):
+def relabel_bag(bag, out_bag, model=None, friction=FRICTION, cone_edges=CONE_EDGES, table=None,
+                progress=True):
     """Relabel every try of ``bag`` into a new bag ``out_bag`` and a try table.
 
     Parameters

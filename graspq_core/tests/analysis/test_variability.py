@@ -3,9 +3,11 @@ import pytest
 
 from graspq_core.analysis.dataset import load_metric_table
 from graspq_core.analysis.variability import (
-    THESIS_TABLE_4_3, grade, grade_table, normalize, statistics_by_group, summary_statistics,
-    threshold_table, thresholds)
+    THESIS_TABLE_4_3, grade_table, statistics_by_group, summary_statistics, threshold_table,
+    thresholds)
 from graspq_core.errors import InputError
+from graspq_core.metrics import Normalizer
+from graspq_core.metrics.normalization import GRADES, grade_codes, normalize
 
 
 def test_statistics_match_numpy():
@@ -56,7 +58,25 @@ def test_thresholds_and_grades_reproduce_thesis_tables():
 
 def test_grade_scale():
     q = np.array([-0.1, 0.0, 0.2, 0.3, 1.0, 1.2, np.nan])
-    assert list(grade(q, 0.3)) == ['bad', 'fair', 'fair', 'good', 'good', 'great', None]
+    names = [GRADES[c] if c >= 0 else None for c in grade_codes(q, 0.3)]
+    assert names == ['bad', 'fair', 'fair', 'good', 'good', 'great', None]
+
+
+def test_thresholds_command_and_variability_agree():
+    # graspq thresholds (Normalizer.fit on values) and graspq analyze variability (summary
+    # statistics -> Normalizer.from_statistics) must give the same numbers for every method
+    rng = np.random.default_rng(5)
+    values = {name: rng.gamma(2.0, 0.1 * (k + 1), 37) for k, name in enumerate(('QA1', 'QB1', 'QC1'))}
+    stats = summary_statistics(values)
+    for method in ('range', 'mean_std', 'percentiles'):
+        fitted = Normalizer(method=method).fit(values).thresholds()
+        from_stats = thresholds(stats, method)
+        assert set(fitted) == set(from_stats) == set(values)
+        for name in values:
+            assert fitted[name][:2] == pytest.approx(from_stats[name], rel=1e-12)
+        grades = grade_table(stats, method)
+        for name in values:
+            assert grades.loc[name, 't50'] == pytest.approx(fitted[name][2], rel=1e-12)
 
 
 def test_normalize_eq_4_1():

@@ -45,7 +45,7 @@ def test_fit_methods_on_a_known_table():
     rng = Normalizer('range').fit(table)
     assert (rng.t_min_[4], rng.t_max_[4]) == (0.0, 200.0)
     ms = Normalizer('mean_std', k=2).fit(table)
-    assert ms.t_min_[0] == pytest.approx(50 - 2 * values.std())
+    assert ms.t_min_[0] == pytest.approx(50 - 2 * values.std(ddof=1))  # sample std, as MATLAB
     assert np.isnan(pct.t_min_[1]) and pct.skipped_['QA2'] == 'no column'
 
 

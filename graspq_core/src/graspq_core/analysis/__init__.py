@@ -6,7 +6,7 @@ The modules are pure numpy / scipy / pandas over tables of metric values; plotti
 
 from graspq_core.analysis.dataset import METRIC_NAMES, load_metric_table
 from graspq_core.analysis.variability import (
-    summary_statistics, statistics_by_group, threshold_table, grade_table, normalize)
+    summary_statistics, statistics_by_group, threshold_table, grade_table)
 from graspq_core.analysis.distributions import fit_distributions, DEFAULT_FAMILIES
 from graspq_core.analysis.correlation import (
     correlation_matrices, correlated_groups, independent_set)
@@ -17,7 +17,7 @@ from graspq_core.analysis.sensitivity import (
 
 __all__ = [
     'METRIC_NAMES', 'load_metric_table',
-    'summary_statistics', 'statistics_by_group', 'threshold_table', 'grade_table', 'normalize',
+    'summary_statistics', 'statistics_by_group', 'threshold_table', 'grade_table',
     'fit_distributions', 'DEFAULT_FAMILIES',
     'correlation_matrices', 'correlated_groups', 'independent_set',
     'perturb_pose', 'pose_distance',

@@ -11,7 +11,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from graspq_core.analysis import distributions
-from graspq_core.analysis.variability import normalize
+from graspq_core.metrics.normalization import normalize
 
 DPI = 100
 
@@ -86,7 +86,7 @@ def normalization_histograms(frame, thresholds_by_method, medians, path, bins=40
     for j, method in enumerate(methods):
         for i, name in enumerate(names):
             ax = axes[i, j]
-            lo, hi = thresholds_by_method[method][name]
+            lo, hi = thresholds_by_method[method].get(name, (np.nan, np.nan))
             q = _finite(normalize(frame[name].to_numpy(), lo, hi))
             if len(q):
                 # clip the long tails into the end bins so the [0, 1] body stays readable

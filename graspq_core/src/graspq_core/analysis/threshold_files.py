@@ -11,8 +11,9 @@ from pathlib import Path
 
 import numpy as np
 
-from graspq_core.analysis.variability import THRESHOLD_METHODS, normalize, thresholds
-from graspq_core.metrics.normalization import FORMAT, METRIC_NAMES, Normalizer
+from graspq_core.analysis.variability import THRESHOLD_METHODS, normalizer
+from graspq_core.constants import METRIC_NAMES
+from graspq_core.metrics.normalization import Normalizer
 
 
 def threshold_document(stats, method, source=''):
@@ -30,23 +31,10 @@ def threshold_document(stats, method, source=''):
     -------
     dict
     """
-    pairs = thresholds(stats, method)
-    metrics = {}
-    for name, row in stats.iterrows():
-        lo, hi = pairs[name]
-        if name not in METRIC_NAMES or not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
-            continue
-        metrics[name] = {'t_min': lo, 't_max': hi,
-                         't50': float(normalize(row['median'], lo, hi))}
-    doc = {'format': FORMAT, 'method': method}
-    if method == 'percentiles':
-        doc.update(low=10.0, high=90.0)
-    elif method == 'mean_std':
-        doc['k'] = 1.0
+    fitted = normalizer(stats, method)
     n = int(stats['n'].max()) if len(stats) else 0
-    doc['source'] = source or f'graspq analyze variability ({method}, up to {n} grasps per metric)'
-    doc['metrics'] = metrics
-    return doc
+    fitted.source_ = source or f'graspq analyze variability ({method}, up to {n} grasps per metric)'
+    return fitted.to_dict()
 
 
 def write_threshold_files(stats, out_dir, source=''):

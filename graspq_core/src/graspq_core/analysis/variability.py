@@ -15,24 +15,22 @@ percentiles    Percentiles         P10          P90   (the thesis's choice)
 
 and the grades of Table 4.15 are, on ``Q_N = (Q - T_min) / (T_max - T_min)`` (eq. 4.1):
 bad ``Q_N < 0``, fair ``0 <= Q_N < T50``, good ``T50 <= Q_N <= 1``, great ``Q_N > 1``, where
-``T50`` is the normalised median.
+``T50`` is the normalised median. The rules live in :mod:`graspq_core.metrics.normalization`
+(the normaliser), which these tables only call.
 """
 
 import numpy as np
 import pandas as pd
 
-from graspq_core.analysis.dataset import METRIC_NAMES
+from graspq_core.constants import METRIC_NAMES
 from graspq_core.errors import InputError
+from graspq_core.metrics.normalization import STD_DDOF, Normalizer
 
 #: Column order of :func:`summary_statistics` (Table 4.3 plus the count).
 STAT_COLUMNS = ('n', 'min', 'max', 'mean', 'std', 'median', 'p10', 'p90')
 
-#: Threshold methods: name -> function of one statistics row giving (T_min, T_max).
-THRESHOLD_METHODS = {
-    'range': lambda s: (s['min'], s['max']),
-    'mean_std': lambda s: (s['mean'] - s['std'], s['mean'] + s['std']),
-    'percentiles': lambda s: (s['p10'], s['p90']),
-}
+#: Threshold methods, in the order of thesis Table 4.14 (rules: :func:`graspq_core.metrics.normalization.limits`).
+THRESHOLD_METHODS = ('range', 'mean_std', 'percentiles')
 
 #: Thesis Table 4.3 (882,000 grasps, 7 hands, 126 objects), for side-by-side comparison.
 THESIS_TABLE_4_3 = pd.DataFrame(
@@ -85,7 +83,7 @@ def metric_columns(values, metric_names=None):
     return frame[names].apply(pd.to_numeric, errors='coerce').astype(float)
 
 
-def summary_statistics(values, metric_names=None, ddof=1):
+def summary_statistics(values, metric_names=None, ddof=STD_DDOF):
     """Per-metric count, min, max, mean, std, median, P10 and P90 (thesis Table 4.3).
 
     Parameters
@@ -120,7 +118,7 @@ def summary_statistics(values, metric_names=None, ddof=1):
     return table
 
 
-def statistics_by_group(table, by='hand', metric_names=None, ddof=1):
+def statistics_by_group(table, by='hand', metric_names=None, ddof=STD_DDOF):
     """Summary statistics per group, one table per metric (thesis Tables 6.1-6.7).
 
     Parameters
@@ -149,6 +147,19 @@ def statistics_by_group(table, by='hand', metric_names=None, ddof=1):
     return result
 
 
+def normalizer(stats, method='percentiles'):
+    """The :class:`~graspq_core.metrics.Normalizer` of one threshold method, fitted on the summary
+    statistics (the normaliser holds the rules; this is only the entry from a statistics table).
+
+    Parameters
+    ----------
+    stats : pandas.DataFrame
+        Output of :func:`summary_statistics`.
+    method : {'range', 'mean_std', 'percentiles'}
+    """
+    return Normalizer.from_statistics(stats, method)
+
+
 def thresholds(stats, method='percentiles'):
     """Normalisation thresholds of one method.
 
@@ -160,13 +171,9 @@ def thresholds(stats, method='percentiles'):
 
     Returns
     -------
-    dict metric name -> (T_min, T_max) floats
+    dict metric name -> (T_min, T_max) floats, for the metrics with thresholds
     """
-    if method not in THRESHOLD_METHODS:
-        raise InputError(f'unknown threshold method {method!r}; use one of '
-                         f'{", ".join(THRESHOLD_METHODS)}')
-    rule = THRESHOLD_METHODS[method]
-    return {name: tuple(float(v) for v in rule(row)) for name, row in stats.iterrows()}
+    return {name: (lo, hi) for name, (lo, hi, _) in normalizer(stats, method).thresholds().items()}
 
 
 def threshold_table(stats):
@@ -180,33 +187,16 @@ def threshold_table(stats):
     Returns
     -------
     pandas.DataFrame
-        Index: metrics; columns ``<method>_min``, ``<method>_max`` for each method, then ``n``.
+        Index: metrics; columns ``<method>_min``, ``<method>_max`` for each method (NaN where a
+        method has no thresholds), then ``n``.
     """
     table = pd.DataFrame(index=stats.index)
     for method in THRESHOLD_METHODS:
         pairs = thresholds(stats, method)
-        table[f'{method}_min'] = [pairs[name][0] for name in stats.index]
-        table[f'{method}_max'] = [pairs[name][1] for name in stats.index]
+        table[f'{method}_min'] = [pairs.get(name, (np.nan, np.nan))[0] for name in stats.index]
+        table[f'{method}_max'] = [pairs.get(name, (np.nan, np.nan))[1] for name in stats.index]
     table['n'] = stats['n']
     return table
-
-
-def normalize(values, t_min, t_max):
-    """Thesis eq. 4.1: ``Q_N = (Q - T_min) / (T_max - T_min)``.
-
-    Parameters
-    ----------
-    values : array_like float
-    t_min, t_max : float or array_like broadcastable to ``values``
-
-    Returns
-    -------
-    ndarray float, same shape; NaN where ``T_max == T_min``.
-    """
-    values = np.asarray(values, dtype=float)
-    span = np.asarray(t_max, dtype=float) - np.asarray(t_min, dtype=float)
-    with np.errstate(divide='ignore', invalid='ignore'):
-        return np.where(span != 0, (values - t_min) / np.where(span != 0, span, 1.0), np.nan)
 
 
 def grade_table(stats, method='percentiles'):
@@ -222,40 +212,16 @@ def grade_table(stats, method='percentiles'):
     Returns
     -------
     pandas.DataFrame
-        Index: metrics; columns ``t_min``, ``t_max`` (raw thresholds), ``median`` (raw), ``t50``
-        (normalised median, the fair/good boundary) and the four ranges on ``Q_N`` as text:
-        ``bad`` ``(-inf, 0)``, ``fair`` ``[0, T50)``, ``good`` ``[T50, 1]``, ``great`` ``(1, inf)``.
+        Index: metrics with thresholds; columns ``t_min``, ``t_max`` (raw thresholds), ``median``
+        (raw), ``t50`` (normalised median, the fair/good boundary) and the four ranges on ``Q_N``
+        as text: ``bad`` ``(-inf, 0)``, ``fair`` ``[0, T50)``, ``good`` ``[T50, 1]``, ``great``
+        ``(1, inf)``.
     """
-    pairs = thresholds(stats, method)
-    rows = []
-    for name, row in stats.iterrows():
-        t_min, t_max = pairs[name]
-        t50 = float(normalize(row['median'], t_min, t_max))
-        rows.append([t_min, t_max, row['median'], t50, '(-inf, 0)', f'[0, {t50:.4f})',
-                     f'[{t50:.4f}, 1]', '(1, inf)'])
-    return pd.DataFrame(rows, index=stats.index,
+    rows, names = [], []
+    for name, (t_min, t_max, t50) in normalizer(stats, method).thresholds().items():
+        names.append(name)
+        rows.append([t_min, t_max, stats.loc[name, 'median'], t50, '(-inf, 0)',
+                     f'[0, {t50:.4f})', f'[{t50:.4f}, 1]', '(1, inf)'])
+    return pd.DataFrame(rows, index=pd.Index(names, name=stats.index.name),
                         columns=['t_min', 't_max', 'median', 't50', 'bad', 'fair', 'good',
                                  'great'])
-
-
-def grade(normalized, t50):
-    """Grade normalised values with the Table 4.15 scale.
-
-    Parameters
-    ----------
-    normalized : (n,) float
-        ``Q_N`` values.
-    t50 : float
-        The normalised median of the metric.
-
-    Returns
-    -------
-    (n,) object array of ``'bad' | 'fair' | 'good' | 'great'`` (None where ``Q_N`` is NaN).
-    """
-    q = np.asarray(normalized, dtype=float)
-    out = np.full(q.shape, None, dtype=object)
-    out[q < 0] = 'bad'
-    out[(q >= 0) & (q < t50)] = 'fair'
-    out[(q >= t50) & (q <= 1)] = 'good'
-    out[q > 1] = 'great'
-    return out

@@ -16,9 +16,9 @@ import numpy as np
 
 from graspq_core import constants
 from graspq_core.closure import ClosureSettings, close_hand
-from graspq_core.errors import GraspqError
 from graspq_core.execution.arm import follow, noisy_matrix, pose_error, settle
 from graspq_core.execution.world import gravity_in_object, matrix_pose
+from graspq_core.metrics.adapters import evaluate_contacts
 from graspq_core.tracking import TrackingNoise, noisy_pose
 from graspq_core.types import ExperimentalGrasp, Joint, Pose
 
@@ -95,33 +95,6 @@ def _object_frame_joints(joints, inverse):
     return [Joint(name=j.name, type=j.type, origin=inverse[:3, :3] @ j.origin + inverse[:3, 3],
                   axis=inverse[:3, :3] @ j.axis, position=j.position, lower=j.lower,
                   upper=j.upper) for j in joints]
-
-
-def grasp_metrics(obj, hand, contacts, joints):
-    """The ten metrics of executed contacts (object frame); None when they cannot be computed.
-
-    Parameters
-    ----------
-    obj : ObjectModel; hand : HandModel
-    contacts : list of types.Contact, object frame
-    joints : list of types.Joint, object frame
-
-    Returns
-    -------
-    metrics.MetricResult or None
-    """
-    if not contacts:
-        return None
-    from graspq_core.metrics import evaluate_grasp
-    try:
-        return evaluate_grasp(np.array([c.point for c in contacts]),
-                              np.array([c.normal for c in contacts]),
-                              np.asarray(obj.center, float), float(obj.distance_max),
-                              joints=joints, contact_joints=[c.joints for c in contacts],
-                              area_max=hand.area_max, volume_max=hand.volume_max,
-                              friction=float(hand.description.get('friction', 0.4)))
-    except GraspqError:
-        return None
 
 
 def lift_height(obj, cfg):
@@ -390,15 +363,10 @@ def _run(world, kin, candidate, orientation_id, rng, stream_rng, try_index, ids,
     record.contacts = contacts
     inverse = np.linalg.inv(at_close)
     joints, _ = hand.joint_data(world.hand_body, world.client, mh.index)
-    evaluated = grasp_metrics(obj, hand, contacts, _object_frame_joints(joints, inverse))
-    if evaluated is not None:
-        record.metrics = evaluated.raw
-        record.metrics_normalized = evaluated.normalized
-        record.force_closure = bool(evaluated.force_closure)
-    else:
-        from graspq_core.metrics import METRIC_NAMES
-        record.metrics = {m: float('nan') for m in METRIC_NAMES}
-        record.metrics_normalized = dict(record.metrics)
+    evaluated = evaluate_contacts(obj, hand, contacts, _object_frame_joints(joints, inverse))
+    record.metrics = evaluated.raw
+    record.metrics_normalized = evaluated.normalized
+    record.force_closure = bool(evaluated.force_closure)
     if not contacts:
         state['decided'] = True
         _release(world, t, q_open, place=False)

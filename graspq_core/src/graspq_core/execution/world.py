@@ -38,6 +38,7 @@ import numpy as np
 import pybullet as pb
 import pybullet_data
 
+from graspq_core.closure.contacts import read_contacts
 from graspq_core.errors import InputError
 from graspq_core.execution.config import load_config
 from graspq_core.execution.mount import (ARM_JOINTS, FLANGE_LINK, arm_urdf_path, combined_urdf,
@@ -45,7 +46,6 @@ from graspq_core.execution.mount import (ARM_JOINTS, FLANGE_LINK, arm_urdf_path,
 from graspq_core.hands import load_hand
 from graspq_core.hands.bullet import HandBody
 from graspq_core.hands.model import pybullet_joint_index
-from graspq_core.types import Contact
 
 TABLE_THICKNESS = 0.04
 
@@ -411,7 +411,8 @@ class World:
         return False
 
     def hand_contacts(self, world_from_object, contact_distance=0.002, merge_radius=0.01):
-        """Contacts between hand links and the object after the last step, in the object frame.
+        """Contacts between hand links and the object after the last step, in the object frame
+        (:func:`graspq_core.closure.read_contacts`, the reader of the static closure too).
 
         Parameters
         ----------
@@ -423,35 +424,9 @@ class World:
         -------
         list of types.Contact (normals into the object)
         """
-        raw = pb.getContactPoints(bodyA=self.hand_body, bodyB=self.object_body,
-                                  physicsClientId=self.client)
-        inverse = np.linalg.inv(world_from_object)
-        chains = self.hand.link_chains
-        per_link = {}
-        for c in raw:
-            if c[8] > contact_distance or c[3] not in self.mhand.link_names:
-                continue
-            per_link.setdefault(self.mhand.link_names[c[3]], []).append(
-                (np.array(c[6]), -np.array(c[7]), float(c[9])))
-        contacts = []
-        for link, items in per_link.items():
-            groups = []
-            for point, normal, force in items:
-                for g in groups:
-                    if np.linalg.norm(g[0][0] - point) < merge_radius:
-                        g[0].append(point)
-                        g[1].append(normal)
-                        g[2][0] += force
-                        break
-                else:
-                    groups.append(([point], [normal], [force]))
-            for points, normals, force in groups:
-                normal = np.mean(normals, axis=0)
-                normal = inverse[:3, :3] @ (normal / np.linalg.norm(normal))
-                point = inverse[:3, :3] @ np.mean(points, axis=0) + inverse[:3, 3]
-                contacts.append(Contact(point=point, normal=normal, link=link,
-                                        joints=tuple(chains.get(link, ())), force=force[0]))
-        return contacts
+        return read_contacts(self.client, self.hand_body, self.object_body, self.mhand.link_names,
+                             self.hand.link_chains, contact_distance, merge_radius,
+                             world_from_object)
 
     def close(self):
         """Disconnect the client if this world made it."""

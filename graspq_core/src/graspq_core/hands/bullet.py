@@ -24,7 +24,7 @@ class HandBody:
         body = pb.loadURDF(str(hand.urdf_path), useFixedBase=True, physicsClientId=client,
                            flags=pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_USE_IMPLICIT_CYLINDER)
         self._attach(hand, body, client)
-        friction = float(hand.description.get('friction', 0.4))
+        friction = hand.friction
         for link in [-1] + list(range(pb.getNumJoints(self.body, physicsClientId=client))):
             pb.changeDynamics(self.body, link, lateralFriction=friction, restitution=0.0,
                               linearDamping=0.0, angularDamping=0.0, jointDamping=0.0,

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from graspq_core.constants import FRICTION
 from graspq_core.errors import InputError
 
 MOVABLE_TYPES = ('revolute', 'prismatic', 'continuous')
@@ -108,6 +109,12 @@ class HandModel:
     @property
     def palm_offset(self):
         return float(self.description['palm_offset'])
+
+    @property
+    def friction(self):
+        """Coulomb mu of the hand's links on objects (hand.yaml ``friction``; default the
+        thesis's :data:`graspq_core.constants.FRICTION`)."""
+        return float(self.description.get('friction', FRICTION))
 
     @property
     def area_max(self):

@@ -4,6 +4,11 @@ Q_N = (Q - T_min) / (T_max - T_min), not clipped; grade bad when Q_N < 0, fair w
 0 <= Q_N < T50, good when T50 <= Q_N <= 1, great when Q_N > 1, T50 being the normalised median.
 Thresholds live in JSON files (``graspq-thresholds/1``); the shipped default is the thesis's
 P10 / P90 (Table 4.14) with its T50 (Table 4.15).
+
+This module is the one home of thresholds and grades: the variability analysis derives its
+tables (thesis 4.14, 4.15) through :meth:`Normalizer.from_statistics`, ``graspq thresholds``
+through :meth:`Normalizer.fit`, with the same rules (:func:`limits`). The standard deviation of
+``mean_std`` is the sample one (``ddof=1``, MATLAB's ``std``, the thesis's tool).
 """
 
 import json
@@ -17,9 +22,85 @@ from graspq_core.errors import InputError
 
 GRADES = ('bad', 'fair', 'good', 'great')
 METHODS = ('percentiles', 'range', 'mean_std')
+#: Delta degrees of freedom of the standard deviation (the sample std, as MATLAB's ``std``).
+STD_DDOF = 1
+#: The statistics each threshold method reads (besides the median).
+_NEEDED = {'percentiles': ('low', 'high'), 'range': ('min', 'max'), 'mean_std': ('mean', 'std')}
 FORMAT = 'graspq-thresholds/1'
 THRESHOLDS_DIR = Path(__file__).resolve().parent.parent / 'data' / 'thresholds'
 DEFAULT_THRESHOLDS = THRESHOLDS_DIR / 'thesis_p10_p90.json'
+
+
+def normalize(values, t_min, t_max):
+    """Thesis eq. 4.1: ``Q_N = (Q - T_min) / (T_max - T_min)``, not clipped.
+
+    Parameters
+    ----------
+    values : array_like float
+    t_min, t_max : float or array_like broadcastable to ``values``
+
+    Returns
+    -------
+    ndarray float, same shape; NaN where ``T_max == T_min`` or a threshold is NaN
+    """
+    values = np.asarray(values, dtype=float)
+    span = np.asarray(t_max, dtype=float) - np.asarray(t_min, dtype=float)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        return np.where(span != 0, (values - t_min) / np.where(span != 0, span, 1.0), np.nan)
+
+
+def grade_codes(normalized, t50):
+    """Grade indices into :data:`GRADES` of normalised values (Table 4.15), -1 where NaN.
+
+    Parameters
+    ----------
+    normalized : (..., m) float
+    t50 : (m,) float or float, the normalised medians
+
+    Returns
+    -------
+    (..., m) int
+    """
+    q = np.asarray(normalized, dtype=float)
+    t50 = np.asarray(t50, dtype=float)
+    codes = np.where(q < 0, 0, np.where(q < t50, 1, np.where(q <= 1, 2, 3)))
+    return np.where(np.isnan(q) | np.isnan(t50), -1, codes)
+
+
+def statistics(values, low=10.0, high=90.0):
+    """The statistics the threshold rules need, of finite values.
+
+    Returns
+    -------
+    dict: min, max, mean, std (ddof :data:`STD_DDOF`), median, low, high (percentiles ``low`` and
+    ``high``); NaN everywhere when ``values`` has no finite entry
+    """
+    x = np.asarray(values, dtype=float).ravel()
+    x = x[np.isfinite(x)]
+    if x.size == 0:
+        return dict.fromkeys(('min', 'max', 'mean', 'std', 'median', 'low', 'high'), math.nan)
+    p_low, median, p_high = np.percentile(x, [low, 50.0, high])
+    std = float(np.std(x, ddof=STD_DDOF)) if x.size > STD_DDOF else math.nan
+    return {'min': float(x.min()), 'max': float(x.max()), 'mean': float(x.mean()), 'std': std,
+            'median': float(median), 'low': float(p_low), 'high': float(p_high)}
+
+
+def limits(method, stats, k=1.0):
+    """(T_min, T_max) of one threshold method (thesis 4.2.2) from a metric's statistics.
+
+    Parameters
+    ----------
+    method : 'percentiles' (the ``low`` / ``high`` percentiles, thesis P10 / P90), 'range'
+        (min / max, "Full Range") or 'mean_std' (mean -/+ ``k`` std, "Soft Statistics")
+    stats : mapping with the keys of :func:`statistics`
+    """
+    if method == 'percentiles':
+        return float(stats['low']), float(stats['high'])
+    if method == 'range':
+        return float(stats['min']), float(stats['max'])
+    if method == 'mean_std':
+        return float(stats['mean'] - k * stats['std']), float(stats['mean'] + k * stats['std'])
+    raise InputError(f'unknown threshold method {method!r} (use {", ".join(METHODS)})')
 
 
 class Normalizer:
@@ -60,13 +141,7 @@ class Normalizer:
         -------
         self
         """
-        if self.method not in METHODS:
-            raise InputError(f'unknown threshold method {self.method!r} (use {", ".join(METHODS)})')
-        if self.method == 'percentiles' and not 0 <= self.low < self.high <= 100:
-            raise InputError(f'percentiles need 0 <= low < high <= 100, '
-                             f'got {self.low}, {self.high}')
-        if self.method == 'mean_std' and not self.k > 0:
-            raise InputError(f'k must be > 0, got {self.k}')
+        self._check_method()
         columns = list(table.keys()) if hasattr(table, 'keys') else []
         self.t_min_, self.t_max_, self.t50_ = (np.full(len(METRIC_NAMES), np.nan) for _ in range(3))
         self.skipped_ = {}
@@ -80,28 +155,70 @@ class Normalizer:
             except (TypeError, ValueError):
                 raise InputError(f'column {name} is not numeric') from None
             rows = max(rows, values.size)
-            values = values[np.isfinite(values)]
-            if values.size == 0:
+            stats = statistics(values, self.low, self.high)
+            if not np.isfinite(stats['median']):
                 self.skipped_[name] = 'no finite values'
                 continue
-            lo, hi = self._limits(values)
-            if not hi > lo:
-                self.skipped_[name] = f'all thresholds equal ({lo:g})'
-                continue
-            self.t_min_[m], self.t_max_[m] = lo, hi
-            self.t50_[m] = (np.median(values) - lo) / (hi - lo)
+            self._set(m, name, stats)
         if not np.isfinite(self.t_min_).any():
             raise InputError('no metric column (QA1..QD2) with usable values in the table')
         self.source_ = f'fitted ({self._describe()}) on {rows} rows'
         return self
 
-    def _limits(self, values):
-        if self.method == 'percentiles':
-            return tuple(float(v) for v in np.percentile(values, [self.low, self.high]))
-        if self.method == 'range':
-            return float(values.min()), float(values.max())
-        mean, std = float(values.mean()), float(values.std())
-        return mean - self.k * std, mean + self.k * std
+    def _check_method(self):
+        if self.method not in METHODS:
+            raise InputError(f'unknown threshold method {self.method!r} (use {", ".join(METHODS)})')
+        if self.method == 'percentiles' and not 0 <= self.low < self.high <= 100:
+            raise InputError(f'percentiles need 0 <= low < high <= 100, '
+                             f'got {self.low}, {self.high}')
+        if self.method == 'mean_std' and not self.k > 0:
+            raise InputError(f'k must be > 0, got {self.k}')
+
+    def _set(self, m, name, stats):
+        lo, hi = limits(self.method, stats, self.k)
+        if not hi > lo:
+            self.skipped_[name] = f'all thresholds equal ({lo:g})'
+            return
+        self.t_min_[m], self.t_max_[m] = lo, hi
+        self.t50_[m] = (stats['median'] - lo) / (hi - lo)
+
+    @classmethod
+    def from_statistics(cls, stats, method='percentiles', k=1.0):
+        """Thresholds from per-metric summary statistics (e.g. the thesis's Table 4.3).
+
+        Parameters
+        ----------
+        stats : DataFrame indexed by metric name with columns min, max, mean, std, median, p10,
+            p90 (:func:`graspq_core.analysis.variability.summary_statistics`)
+        method : see :func:`limits`; percentiles are P10 / P90 here
+
+        Returns
+        -------
+        Normalizer, fitted
+        """
+        self = cls(method=method, k=k)
+        self._check_method()
+        self.t_min_, self.t_max_, self.t50_ = (np.full(len(METRIC_NAMES), np.nan) for _ in range(3))
+        self.skipped_ = {}
+        for m, name in enumerate(METRIC_NAMES):
+            if name not in stats.index:
+                self.skipped_[name] = 'no statistics'
+                continue
+            row = stats.loc[name]
+            values = {key: float(row[key]) for key in ('min', 'max', 'mean', 'std', 'median')}
+            values.update(low=float(row['p10']), high=float(row['p90']))
+            needed = ('median',) + _NEEDED[method]
+            if not all(np.isfinite(values[key]) for key in needed):
+                self.skipped_[name] = 'no finite statistics'
+                continue
+            self._set(m, name, values)
+        self.source_ = f'from summary statistics ({self._describe()})'
+        return self
+
+    def thresholds(self):
+        """dict metric name -> (T_min, T_max, T50) of the metrics with thresholds."""
+        return {name: (float(self.t_min_[m]), float(self.t_max_[m]), float(self.t50_[m]))
+                for m, name in enumerate(METRIC_NAMES) if np.isfinite(self.t_min_[m])}
 
     def _describe(self):
         if self.method == 'percentiles':
@@ -188,8 +305,7 @@ class Normalizer:
         if isinstance(values, dict):
             row = np.array([values.get(name, np.nan) for name in METRIC_NAMES], dtype=float)
             return dict(zip(METRIC_NAMES, self.transform(row).tolist()))
-        values = np.asarray(values, dtype=float)
-        return (values - self.t_min_) / (self.t_max_ - self.t_min_)
+        return normalize(values, self.t_min_, self.t_max_)
 
     def grade_codes(self, normalized):
         """Grade indices into :data:`GRADES` (-1 where the value or thresholds are NaN).
@@ -202,9 +318,7 @@ class Normalizer:
         -------
         (..., 10) int
         """
-        q = np.asarray(normalized, dtype=float)
-        codes = np.where(q < 0, 0, np.where(q < self.t50_, 1, np.where(q <= 1, 2, 3)))
-        return np.where(np.isnan(q) | np.isnan(self.t50_), -1, codes)
+        return grade_codes(normalized, self.t50_)
 
     def grades(self, normalized):
         """Grades of normalised values: dict name -> 'bad' | 'fair' | 'good' | 'great' | None.
