@@ -75,24 +75,24 @@ def machine_ceiling(jobs, seconds=0.3):
     start = time.perf_counter()
     _spin(count)
     count = int(count * seconds / max(time.perf_counter() - start, 1e-6))
-    pool = parallel._pool(jobs)
-    list(pool.map(_spin, [1000] * jobs))                       # wake the workers
+    engine = parallel._engine(jobs)
+    list(engine.map(_spin, [1000] * jobs))                     # wake the workers
     start = time.perf_counter()
     for _ in range(jobs):
         _spin(count)
     serial = time.perf_counter() - start
     start = time.perf_counter()
-    list(pool.map(_spin, [count] * jobs))
+    list(engine.map(_spin, [count] * jobs))
     return serial / (time.perf_counter() - start)
 
 
 def _pool_cpu_seconds(jobs):
     """CPU seconds used so far by the pool's workers (Linux /proc; NaN elsewhere)."""
-    pool = parallel._pool(jobs)
+    engine = parallel._engine(jobs)
     ticks = os.sysconf('SC_CLK_TCK') if hasattr(os, 'sysconf') else 100
     total = 0.0
     try:
-        for pid in list(pool._processes):
+        for pid in engine.worker_pids():
             with open(f'/proc/{pid}/stat') as stat:
                 fields = stat.read().rsplit(')', 1)[1].split()
             total += (int(fields[11]) + int(fields[12])) / ticks

@@ -29,3 +29,18 @@ def test_zero_noise_is_identity_and_bad_noise_is_rejected():
     assert np.allclose(same.quaternion, truth.quaternion)
     with pytest.raises(InputError, match='position_std'):
         noisy_pose(truth, TrackingNoise(-1.0, 0.0), rng)
+
+
+def test_noise_turns_the_orientation_in_the_pose_frame_as_scipy_composes_it():
+    rng = np.random.default_rng(4)
+    noise = TrackingNoise(0.002, 0.2)
+    for seed in range(50):
+        truth = Pose(rng.normal(size=3), Rotation.random(random_state=seed).as_quat(), 'world')
+        moved = noisy_pose(truth, noise, np.random.default_rng(seed))
+        replay = np.random.default_rng(seed)
+        offset = replay.normal(0.0, noise.position_std, 3)
+        delta = Rotation.from_rotvec(replay.normal(0.0, noise.orientation_std, 3))
+        expected = (delta * Rotation.from_quat(truth.quaternion)).as_quat()
+        assert np.allclose(moved.position, truth.position + offset)
+        assert Rotation.from_quat(moved.quaternion).approx_equal(Rotation.from_quat(expected),
+                                                                 atol=1e-9)

@@ -9,15 +9,14 @@ ids already in the file are skipped and new rows appended.
 import csv
 import json
 import math
-import multiprocessing
 import os
-import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
 from graspq_core.constants import METRIC_NAMES
+from graspq_core.engine import LocalEngine, default_jobs
+from graspq_core.engine import progress as engine_progress
 from graspq_core.errors import InputError
 
 COLUMNS = (['candidate_id', 'object_id', 'hand', 'status', 'n_contacts',
@@ -123,8 +122,6 @@ def generate_table(object_spec, hand_name, out_dir, max_candidates=1000, seed=0,
     dict summary: path, generated, skipped (already in the table), closed, in_collision,
     no_contact, with_contact, force_closure, elapsed_s
     """
-    from tqdm import tqdm
-
     from graspq_core.candidates import CandidateParams, generate_candidates
     from graspq_core.hands import load_hand
     from graspq_core.objects import load_object
@@ -138,7 +135,7 @@ def generate_table(object_spec, hand_name, out_dir, max_candidates=1000, seed=0,
     path = os.path.join(str(out_dir), 'candidates.csv')
     done = done_ids(path)
     todo = [c for c in candidates if c.id not in done]
-    jobs = os.cpu_count() if jobs is None else max(1, int(jobs))
+    jobs = default_jobs(jobs)
     counts = {'ok': 0, 'in_collision': 0, 'no_contact': 0}
     force_closure = 0
     new_file = not os.path.isfile(path) or os.path.getsize(path) == 0
@@ -147,30 +144,16 @@ def generate_table(object_spec, hand_name, out_dir, max_candidates=1000, seed=0,
         writer = csv.DictWriter(f, fieldnames=COLUMNS)
         if new_file:
             writer.writeheader()
-        bar = tqdm(total=len(todo), file=sys.stderr, disable=None if progress else True,
-                   desc=f'{obj.id} x {hand.name}', unit='cand')
-
-        def consume(rows):
-            nonlocal force_closure
-            for row in rows:
-                writer.writerow(row)
-                counts[row['status']] += 1
-                force_closure += int(row['force_closure'])
-            f.flush()
-            bar.update(len(rows))
-
+        bar = engine_progress(len(todo), f'{obj.id} x {hand.name}', 'cand', progress)
         hand_ref = str(hand.urdf_path.parent)
-        if jobs == 1:
-            _init_worker(object_spec, hand_ref)
-            for chunk in chunks:
-                consume(_close_chunk(chunk))
-        else:
-            # spawn, not fork: a forked child would inherit this process's pybullet state
-            with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context('spawn'),
-                                     initializer=_init_worker,
-                                     initargs=(object_spec, hand_ref)) as pool:
-                for rows in pool.map(_close_chunk, chunks):
-                    consume(rows)
+        with LocalEngine(jobs, _init_worker, (object_spec, hand_ref)) as engine:
+            for rows in engine.map(_close_chunk, chunks):
+                for row in rows:
+                    writer.writerow(row)
+                    counts[row['status']] += 1
+                    force_closure += int(row['force_closure'])
+                f.flush()  # resumable: every finished chunk is on disk
+                bar.update(len(rows))
         bar.close()
     return {'path': path, 'object': obj.id, 'hand': hand.name, 'generated': len(candidates),
             'skipped': len(candidates) - len(todo), 'closed': len(todo),

@@ -65,9 +65,8 @@ def render_grasp(result, obj, path, client=None, size=(640, 480), yaw=None, pitc
     -------
     (height, width, 3) uint8, the picture without the contact overlay
     """
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
     from graspq_core.closure import get_client
     client = get_client() if client is None else client
@@ -77,7 +76,8 @@ def render_grasp(result, obj, path, client=None, size=(640, 480), yaw=None, pitc
     img = pb.getCameraImage(width, height, view, proj, renderer=pb.ER_TINY_RENDERER,
                             lightDirection=[1, 1, 2], shadow=0, physicsClientId=client)
     rgb = np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))[:, :, :3]
-    fig = plt.figure(figsize=(width / 100, height / 100), dpi=100)
+    fig = Figure(figsize=(width / 100, height / 100), dpi=100)
+    FigureCanvasAgg(fig)  # drawn on its own Agg canvas: pyplot's backend is left alone
     ax = fig.add_axes([0, 0, 1, 1])
     ax.imshow(rgb)
     ax.set_axis_off()
@@ -93,5 +93,4 @@ def render_grasp(result, obj, path, client=None, size=(640, 480), yaw=None, pitc
     ax.set_xlim(0, width)
     ax.set_ylim(height, 0)
     fig.savefig(path, dpi=100)
-    plt.close(fig)
     return rgb

@@ -182,7 +182,7 @@ def _closed(obj, cand):
 
 
 def test_finger_sweep_into_the_table_is_infeasible(scenes):
-    from graspq_core.execution.protocol import feasible
+    from graspq_core.execution.feasibility import feasible
     # the static closure has no table: on the 5.6 cm lemon a top-down Barrett closure wraps the
     # fingers below the table top; on the 12 cm box they stop on its sides well above it
     for object_id, expected in (('box', 'ok'), ('lemon', 'table_collision')):
@@ -197,7 +197,7 @@ def test_finger_sweep_into_the_table_is_infeasible(scenes):
 
 def test_stalled_fingers_keep_squeezing(power):
     from graspq_core.closure import ClosureSettings, close_hand
-    from graspq_core.execution.protocol import keep_squeezing
+    from graspq_core.execution.sim_robot import keep_squeezing
     scene, cand, orientation = power
     world, mh = scene.world, scene.world.mhand
     world.restore_rest(orientation)

@@ -117,6 +117,6 @@ def test_small_batches_do_not_start_a_pool(random_grasp, monkeypatch):
     from graspq_core.metrics import parallel
     rng = np.random.default_rng(2)
     grasps = [random_grasp(rng, 3, with_hand=False) for _ in range(evaluate_module.PARALLEL_MIN)]
-    monkeypatch.setattr(parallel, '_POOLS', {})
+    monkeypatch.setattr(parallel, '_ENGINES', {})
     evaluate_batch(grasps, jobs=3)
     assert not parallel.has_pool(3)

@@ -114,6 +114,36 @@ def _sensitivity(obj, hand, candidates, references, variations, seed, jobs, prog
                            progress=progress)
 
 
+def _hand_on_object(hand, object_name, obj, out, params, seed, jobs, predictor, progress):
+    """Close one hand's candidates on one object (``out/tables/<hand>/<object>``) and predict.
+
+    Returns
+    -------
+    count_row : dict, closure counts; part : DataFrame, one row per closure with contact
+    """
+    from graspq_core.candidate_table import generate_table
+    table_dir = out / 'tables' / hand.name / obj.id
+    generate_table({'name': object_name}, str(hand.urdf_path.parent), table_dir,
+                   seed=seed, jobs=jobs, params=params, progress=progress)
+    table = pd.read_csv(table_dir / 'candidates.csv')
+    status = table['status'].astype(str)
+    ok = table[status == 'ok'].copy()
+    fc = pd.to_numeric(ok['force_closure'], errors='coerce').fillna(0).astype(bool)
+    count_row = {'hand': hand.name, 'object_id': obj.id, 'candidates': len(table),
+                 'in_collision': int((status == 'in_collision').sum()),
+                 'no_contact': int((status == 'no_contact').sum()),
+                 'with_contact': len(ok), 'force_closure': int(fc.sum())}
+    labels, proba = predict_classes(predictor, ok, obj)
+    part = ok[['candidate_id'] + [m for m in METRIC_NAMES if m in ok.columns]].copy()
+    part.insert(0, 'object_id', obj.id)
+    part.insert(0, 'hand', hand.name)
+    part['force_closure'] = fc.to_numpy()
+    part['predicted'] = labels
+    for k, name in enumerate(CLASS_NAMES):
+        part[f'p_{name.lower()}'] = proba[:, k] if len(proba) else []
+    return count_row, part
+
+
 def benchmark_hands(hands, objects, out_dir, candidates=100, seed=0, jobs=None, model=None,
                     sensitivity_references=2, sensitivity_variations=20, progress=True):
     """Generate, close and evaluate candidates of several hands on several objects.
@@ -139,7 +169,6 @@ def benchmark_hands(hands, objects, out_dir, candidates=100, seed=0, jobs=None, 
     from graspq_core.analysis.threshold_files import read_threshold_file
     from graspq_core.analysis.variability import statistics_by_group
     from graspq_core.candidates import CandidateParams, generate_candidates
-    from graspq_core.candidate_table import generate_table
     from graspq_core.hands import load_hand
     from graspq_core.objects import load_object
 
@@ -162,26 +191,9 @@ def benchmark_hands(hands, objects, out_dir, candidates=100, seed=0, jobs=None, 
     for hand in models:
         start = time.perf_counter()
         for object_name, obj in loaded.items():
-            table_dir = out / 'tables' / hand.name / obj.id
-            generate_table({'name': object_name}, str(hand.urdf_path.parent), table_dir,
-                           seed=seed, jobs=jobs, params=params, progress=progress)
-            table = pd.read_csv(table_dir / 'candidates.csv')
-            status = table['status'].astype(str)
-            ok = table[status == 'ok'].copy()
-            fc = pd.to_numeric(ok['force_closure'], errors='coerce').fillna(0).astype(bool)
-            count_rows.append({'hand': hand.name, 'object_id': obj.id,
-                               'candidates': len(table),
-                               'in_collision': int((status == 'in_collision').sum()),
-                               'no_contact': int((status == 'no_contact').sum()),
-                               'with_contact': len(ok), 'force_closure': int(fc.sum())})
-            labels, proba = predict_classes(predictor, ok, obj)
-            part = ok[['candidate_id'] + [m for m in METRIC_NAMES if m in ok.columns]].copy()
-            part.insert(0, 'object_id', obj.id)
-            part.insert(0, 'hand', hand.name)
-            part['force_closure'] = fc.to_numpy()
-            part['predicted'] = labels
-            for k, name in enumerate(CLASS_NAMES):
-                part[f'p_{name.lower()}'] = proba[:, k] if len(proba) else []
+            count_row, part = _hand_on_object(hand, object_name, obj, out, params, seed, jobs,
+                                              predictor, progress)
+            count_rows.append(count_row)
             grasp_parts.append(part)
             if sensitivity_references > 0:
                 cands = generate_candidates(obj, hand, params, seed=seed)

@@ -17,17 +17,14 @@ Non-finite values are left out per metric.
 
 import copy
 import dataclasses
-import os
-import sys
-from concurrent.futures import ProcessPoolExecutor
-from multiprocessing import get_context
 
 import numpy as np
 import pandas as pd
-from tqdm import tqdm
 
-from graspq_core.analysis.dataset import METRIC_NAMES
 from graspq_core.analysis.perturbation import SIGMA_ROTATION, SIGMA_TRANSLATION, perturb_pose
+from graspq_core.constants import METRIC_NAMES
+from graspq_core.engine import LocalEngine
+from graspq_core.engine import progress as progress_bar
 from graspq_core.errors import InputError
 
 REFERENCE_GROUPS = ('good', 'bad', 'all')
@@ -124,21 +121,7 @@ def sensitivity_indices(reference_values, variation_values, thresholds, metric_n
     names = tuple(metric_names) if metric_names is not None else METRIC_NAMES
     if len(names) != m:
         raise InputError(f'{len(names)} metric names for {m} metric columns')
-    if len(variation_values) != n_ref:
-        raise InputError(f'{len(variation_values)} variation arrays for {n_ref} references')
-    variations = []
-    n_total = 0
-    for j, values in enumerate(variation_values):
-        values = np.asarray(values, dtype=float).reshape(-1, m)
-        n_total += len(values)
-        if valid is not None:
-            mask = np.asarray(valid[j], dtype=bool)
-            if mask.shape != (len(values),):
-                raise InputError(f'valid mask {j} has shape {mask.shape}, expected '
-                                 f'({len(values)},)')
-            values = values[mask]
-        variations.append(values)
-    n_valid = sum(len(v) for v in variations)
+    variations, n_total = _kept_variations(variation_values, valid, n_ref, m)
     objects = np.asarray(object_ids if object_ids is not None else ['all'] * n_ref, dtype=object)
     if objects.shape != (n_ref,):
         raise InputError(f'{len(objects)} object ids for {n_ref} references')
@@ -153,10 +136,50 @@ def sensitivity_indices(reference_values, variation_values, thresholds, metric_n
                             for k in range(m)])
     else:
         p50 = np.array([medians.get(name, np.nan) for name in names], dtype=float)
+    sig, n_kind = _sigmas(ref, variations, form)
+    good = ref >= p50[None, :]
+    defined = np.isfinite(ref) & np.isfinite(p50)[None, :]
+    ref_masks = {'good': good & defined, 'bad': ~good & defined, 'all': np.isfinite(ref)}
+    si, gsi = _gsi(sig[0], objects)
+    si.columns = list(names)
+    gsi.index = list(names)
+    gsi_n = 100.0 * gsi / span
+    split, counts = _split_tables(sig, n_kind, ref_masks, objects, span, names)
+    n_valid = sum(len(v) for v in variations)
+    return SensitivityResult(names, sig[0], si, pd.Series(gsi.to_numpy(), index=list(names)),
+                             pd.Series(gsi_n.to_numpy(), index=list(names)), split, counts,
+                             n_total, n_valid, n_total - n_valid)
 
-    # sigma per (reference, metric, variation group) and the counts
+
+def _kept_variations(variation_values, valid, n_ref, m):
+    """The variations that count, per reference ((n_v_j, m) each), and how many there were."""
+    if len(variation_values) != n_ref:
+        raise InputError(f'{len(variation_values)} variation arrays for {n_ref} references')
+    variations, n_total = [], 0
+    for j, values in enumerate(variation_values):
+        values = np.asarray(values, dtype=float).reshape(-1, m)
+        n_total += len(values)
+        if valid is not None:
+            mask = np.asarray(valid[j], dtype=bool)
+            if mask.shape != (len(values),):
+                raise InputError(f'valid mask {j} has shape {mask.shape}, expected '
+                                 f'({len(values)},)')
+            values = values[mask]
+        variations.append(values)
+    return variations, n_total
+
+
+def _sigmas(ref, variations, form):
+    """sigma per (variation group, reference, metric) and the counts of variations per kind.
+
+    Returns
+    -------
+    sig : (3, n_ref, m) float, for the :data:`VARIATION_GROUPS` all / improve / worsen
+    n_kind : (4, n_ref, m) int, variations, improve, worsen, unchanged
+    """
+    n_ref, m = ref.shape
     sig = np.full((len(VARIATION_GROUPS), n_ref, m), np.nan)
-    n_kind = np.zeros((4, n_ref, m), dtype=int)    # variations, improve, worsen, unchanged
+    n_kind = np.zeros((4, n_ref, m), dtype=int)
     for j in range(n_ref):
         for k in range(m):
             x0 = ref[j, k]
@@ -164,19 +187,14 @@ def sensitivity_indices(reference_values, variation_values, thresholds, metric_n
                 continue
             x = variations[j][:, k]
             d = x[np.isfinite(x)] - x0
-            subsets = (d, d[d > 0], d[d < 0])
-            for g, subset in enumerate(subsets):
+            for g, subset in enumerate((d, d[d > 0], d[d < 0])):
                 sig[g, j, k] = _sigma(subset, form)
             n_kind[:, j, k] = (len(d), np.sum(d > 0), np.sum(d < 0), np.sum(d == 0))
-    good = ref >= p50[None, :]
-    defined = np.isfinite(ref) & np.isfinite(p50)[None, :]
-    ref_masks = {'good': good & defined, 'bad': ~good & defined, 'all': np.isfinite(ref)}
+    return sig, n_kind
 
-    si, gsi = _gsi(sig[0], objects)
-    si.columns = list(names)
-    gsi.index = list(names)
-    gsi_n = 100.0 * gsi / span
 
+def _split_tables(sig, n_kind, ref_masks, objects, span, names):
+    """GSI_N per (reference group, variation group) and the counts per (reference group, kind)."""
     rows, count_rows = {}, {}
     for rg in REFERENCE_GROUPS:
         mask = ref_masks[rg]
@@ -190,9 +208,7 @@ def sensitivity_indices(reference_values, variation_values, thresholds, metric_n
     split.index = pd.MultiIndex.from_tuples(split.index, names=['reference', 'variations'])
     counts = pd.DataFrame.from_dict(count_rows, orient='index', columns=list(names))
     counts.index = pd.MultiIndex.from_tuples(counts.index, names=['reference', 'kind'])
-    return SensitivityResult(names, sig[0], si, pd.Series(gsi.to_numpy(), index=list(names)),
-                             pd.Series(gsi_n.to_numpy(), index=list(names)), split, counts,
-                             n_total, n_valid, n_total - n_valid)
+    return split, counts
 
 
 @dataclasses.dataclass
@@ -298,13 +314,37 @@ def _outcome(result, metric_names, require_force_closure):
     return None, np.array([raw.get(name, np.nan) for name in metric_names], dtype=float)
 
 
-def _reference_task(obj, hand, candidate, index, n, seed, close, sigma_translation,
-                    sigma_rotation, metric_names, require_force_closure):
-    """Close one reference and its variations; returns a plain tuple (pickles across processes)."""
-    discarded = dict.fromkeys(DISCARD_REASONS, 0)
-    reason, x0 = _outcome(close(obj, hand, candidate), metric_names, require_force_closure)
-    if reason is not None:
-        return reason, None, None, None, 0, discarded
+@dataclasses.dataclass
+class ReferenceOutcome:
+    """One reference grasp closed with its variations (picklable across processes).
+
+    reason : None when the reference closed (in force closure when required), else why not
+        (one of :data:`DISCARD_REASONS`), or 'surplus' (closed after enough references were found)
+    x0 : (m,) float or None, its raw metrics
+    values : (k, m) float or None, raw metrics of the kept variations
+    distances : (k,) float or None, m, of the kept variations to the reference
+    n_generated : int, variations generated
+    discarded : dict reason -> int, variations left out
+    """
+
+    reason: str = None
+    x0: np.ndarray = None
+    values: np.ndarray = None
+    distances: np.ndarray = None
+    n_generated: int = 0
+    discarded: dict = dataclasses.field(default_factory=lambda: dict.fromkeys(DISCARD_REASONS, 0))
+
+
+def _reference_task(task):
+    """Close one reference and its variations (``task``: the tuple built by
+    :func:`run_sensitivity`); returns a :class:`ReferenceOutcome`."""
+    (obj, hand, candidate, index, n, seed, close, sigma_translation, sigma_rotation,
+     metric_names, require_force_closure) = task
+    outcome = ReferenceOutcome()
+    outcome.reason, outcome.x0 = _outcome(close(obj, hand, candidate), metric_names,
+                                          require_force_closure)
+    if outcome.reason is not None:
+        return outcome
     rng = np.random.default_rng([seed, index])
     poses, distances = perturb_pose(candidate.pose, n, sigma_translation, sigma_rotation, rng)
     values, kept = [], []
@@ -315,9 +355,11 @@ def _reference_task(obj, hand, candidate, index, n, seed, close, sigma_translati
             values.append(x)
             kept.append(distances[i])
         else:
-            discarded[why] += 1
-    values = np.array(values, dtype=float).reshape(-1, len(metric_names))
-    return None, x0, values, np.array(kept, dtype=float), n, discarded
+            outcome.discarded[why] += 1
+    outcome.values = np.array(values, dtype=float).reshape(-1, len(metric_names))
+    outcome.distances = np.array(kept, dtype=float)
+    outcome.n_generated = n
+    return outcome
 
 
 def run_sensitivity(obj, hand, references, n=50, seed=0, close=None,
@@ -367,61 +409,67 @@ def run_sensitivity(obj, hand, references, n=50, seed=0, close=None,
         raise InputError(f'number of variations must be a positive integer, got {n}')
     references = list(references)
     names = tuple(metric_names)
-    args = [(obj, hand, cand, j, int(n), seed, close, sigma_translation, sigma_rotation, names,
-             require_force_closure) for j, cand in enumerate(references)]
-    jobs = os.cpu_count() if jobs is None else max(1, int(jobs))
-    wanted = len(args) if max_references is None else int(max_references)
-    bar = tqdm(total=min(wanted, len(args)), desc='sensitivity', unit='ref', file=sys.stderr,
-               disable=None if progress else True)
-    pool = (ProcessPoolExecutor(max_workers=jobs, mp_context=get_context('spawn'))
-            if jobs > 1 and len(args) > 1 else None)
-    outputs, found, start = [], 0, 0
-    try:
-        while start < len(args) and found < wanted:
-            # a reference that fails costs one closure, one that holds 1 + n: submit about as
-            # many as are still needed so at most one batch of surplus references is closed
-            size = max(2 * jobs, wanted - found) if pool else 1
-            batch = args[start:start + size]
+    tasks = [(obj, hand, cand, j, int(n), seed, close, sigma_translation, sigma_rotation, names,
+              require_force_closure) for j, cand in enumerate(references)]
+    outcomes = _close_references(tasks, jobs, max_references, progress)
+    return _assemble_run(obj, hand, references, outcomes, names)
+
+
+def _close_references(tasks, jobs, max_references, progress):
+    """The :class:`ReferenceOutcome` of every task, in order, until ``max_references`` closed.
+
+    A reference that fails costs one closure, one that holds 1 + n: batches of about as many
+    tasks as are still needed are submitted, so at most one batch of surplus references is
+    closed; those are marked 'surplus'.
+    """
+    wanted = len(tasks) if max_references is None else int(max_references)
+    outcomes, found, start = [], 0, 0
+    with LocalEngine(jobs) as engine, \
+            progress_bar(min(wanted, len(tasks)), 'sensitivity', 'ref', progress) as bar:
+        parallel = engine.jobs > 1 and len(tasks) > 1
+        while start < len(tasks) and found < wanted:
+            size = max(2 * engine.jobs, wanted - found) if parallel else 1
+            batch = tasks[start:start + size]
             start += len(batch)
-            results = ([_reference_task(*a) for a in batch] if pool is None else
-                       list(pool.map(_reference_task, *zip(*batch))))
-            for output in results:
+            for outcome in engine.map(_reference_task, batch):
                 if found == wanted:
-                    output = ('surplus',) + output[1:]
-                elif output[0] is None:
+                    outcome.reason = 'surplus'
+                elif outcome.reason is None:
                     found += 1
                     if max_references is not None:
                         bar.update(1)
                 if max_references is None:   # the bar counts candidates, not references
                     bar.update(1)
-                outputs.append(output)
-    finally:
-        bar.close()
-        if pool is not None:
-            pool.shutdown()
-    ids, objects, hands, x0s, values, dists, generated = [], [], [], [], [], [], []
-    discarded = dict.fromkeys(DISCARD_REASONS, 0)
-    skipped = dict.fromkeys(DISCARD_REASONS, 0)
+                outcomes.append(outcome)
+    return outcomes
+
+
+def _assemble_run(obj, hand, references, outcomes, names):
+    """The :class:`SensitivityRun` of the references that closed."""
+    run = SensitivityRun(names, [], [], [], np.zeros((0, len(names))), [], [],
+                         np.zeros(0, dtype=int), dict.fromkeys(DISCARD_REASONS, 0),
+                         dict.fromkeys(DISCARD_REASONS, 0))
     hand_name = getattr(hand, 'name', str(hand))
     object_name = getattr(obj, 'id', str(obj))
-    for cand, (reason, x0, vals, kept, n_gen, drops) in zip(references, outputs):
-        if reason == 'surplus':
+    x0s, generated = [], []
+    for cand, outcome in zip(references, outcomes):
+        if outcome.reason == 'surplus':
             continue
-        if reason is not None:
-            skipped[reason] += 1
+        if outcome.reason is not None:
+            run.skipped_references[outcome.reason] += 1
             continue
-        ids.append(str(getattr(cand, 'id', len(ids))))
-        objects.append(str(getattr(cand, 'object_id', object_name)))
-        hands.append(str(getattr(cand, 'hand', hand_name)))
-        x0s.append(x0)
-        values.append(vals)
-        dists.append(kept)
-        generated.append(n_gen)
-        for key, count in drops.items():
-            discarded[key] += count
-    return SensitivityRun(names, ids, objects, hands,
-                          np.array(x0s, dtype=float).reshape(-1, len(names)), values, dists,
-                          np.array(generated, dtype=int), discarded, skipped)
+        run.reference_ids.append(str(getattr(cand, 'id', len(run.reference_ids))))
+        run.object_ids.append(str(getattr(cand, 'object_id', object_name)))
+        run.hands.append(str(getattr(cand, 'hand', hand_name)))
+        x0s.append(outcome.x0)
+        run.variation_values.append(outcome.values)
+        run.distances.append(outcome.distances)
+        generated.append(outcome.n_generated)
+        for key, count in outcome.discarded.items():
+            run.discarded[key] += count
+    run.reference_values = np.array(x0s, dtype=float).reshape(-1, len(names))
+    run.n_generated = np.array(generated, dtype=int)
+    return run
 
 
 def gsi_n_by_group(run, thresholds, by='hand', medians=None, form='rms'):

@@ -21,24 +21,23 @@ A campaign is resumable: clusters already in ``tries.csv`` are skipped and the b
 to.
 """
 
-import csv
 import json
 import math
-import multiprocessing
-import os
-import sys
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from graspq_core import constants
 from graspq_core.constants import METRIC_NAMES
+from graspq_core.engine import LocalEngine, default_jobs
+from graspq_core.engine import progress as engine_progress
 from graspq_core.errors import InputError
 from graspq_core.execution import worker
 from graspq_core.execution.clusters import StopRule
-from graspq_core.labels import count_labels, label, labels_by
+from graspq_core.execution.try_log import TryLog, done_clusters, label_groups
+from graspq_core.labels import count_labels
 from graspq_core.types import Pose
 
 SELECTIONS = ('best', 'random', 'stratified')
@@ -191,9 +190,7 @@ def select(entries, feasible, top, strategy, rng):
 
 def feasible_orientations(spec, entries, progress=True):
     """dict candidate id -> orientation ids whose step-3 check passes with the true pose."""
-    from tqdm import tqdm
-
-    from graspq_core.execution.protocol import feasible
+    from graspq_core.execution.feasibility import feasible
     worker.init(_settings(spec))
     world, kin = worker.get_world(spec.variants[0])
     n_poses = len(world.obj.stable_poses())
@@ -206,8 +203,8 @@ def feasible_orientations(spec, entries, progress=True):
         wanted = list(range(min(int(spec.orientations), n_poses)))
     clearance = float(world.cfg.protocol.select_clearance)
     out = {}
-    for cand, _, _ in tqdm(entries, file=sys.stderr, disable=None if progress else True,
-                           desc='feasibility', unit='cand'):
+    for cand, _, _ in engine_progress(len(entries), 'feasibility', 'cand', progress,
+                                      iterable=entries):
         ok = []
         for o in wanted:
             grasp = world.resting_pose(o) @ cand.pose.matrix()
@@ -237,19 +234,6 @@ def _variants(spec):
     return ('custom',) if given else tuple(spec.variants)
 
 
-def _done_clusters(path):
-    if not os.path.isfile(path):
-        return set()
-    with open(path, newline='', encoding='utf-8') as f:
-        return {row['cluster_id'] for row in csv.DictReader(f) if row.get('cluster_id')}
-
-
-def _cell(value):
-    if isinstance(value, float) and math.isnan(value):
-        return ''
-    return value
-
-
 def _candidate_entries(spec, hand):
     if spec.candidates_path:
         return candidates_from_table(spec.candidates_path, hand)
@@ -258,6 +242,20 @@ def _candidate_entries(spec, hand):
     summary = generate_table(dict(spec.object_spec), spec.hand, out, max_candidates=spec.generate,
                              seed=spec.seed, jobs=spec.jobs)
     return candidates_from_table(summary['path'], hand)
+
+
+def cluster_tasks(spec, chosen, feasible, done=()):
+    """One task per (selected candidate, variant, feasible orientation) whose cluster is not in
+    ``done``: dicts with candidate, orientation_id, variant, rule, seed
+    (:func:`graspq_core.execution.worker.run_cluster_task`)."""
+    tasks = []
+    for cand, _, _ in chosen:
+        for variant in _variants(spec):
+            for o in feasible[cand.id]:
+                if constants.cluster_id(cand.id, o, variant) not in done:
+                    tasks.append({'candidate': cand, 'orientation_id': o, 'variant': variant,
+                                  'rule': spec.rule, 'seed': spec.seed})
+    return tasks
 
 
 def run_campaign(spec, progress=True):
@@ -269,130 +267,46 @@ def run_campaign(spec, progress=True):
     clusters_skipped, cluster_labels, group_labels, candidates, elapsed_s (all of it),
     execution_s (running the tries), sim_s, sim_per_wall (sim_s / execution_s), table, bag
     """
-    from tqdm import tqdm
-
-    from graspq_core.datasets_io import TRY_COLUMNS, read_tries_csv, try_row, write_tries_csv
     from graspq_core.hands import load_hand
 
     spec.validate()
     start = time.perf_counter()
     hand = load_hand(spec.hand)
-    rng = np.random.default_rng(spec.seed)
     entries = _candidate_entries(spec, hand)
     feasible = feasible_orientations(spec, entries, progress)
-    chosen = select(entries, feasible, int(spec.top), spec.selection, rng)
-    cand_metrics = {c.id: m for c, m, _ in chosen}
-    table_dir = spec.table_dir
-    table_dir.mkdir(parents=True, exist_ok=True)
-    table = table_dir / 'tries.csv'
-    done = _done_clusters(table)
-    tasks = []
-    for cand, _, _ in chosen:
-        for variant in _variants(spec):
-            for o in feasible[cand.id]:
-                cid, _ = worker.cluster_ids(cand.id, o, variant)
-                if cid not in done:
-                    tasks.append({'candidate': cand, 'orientation_id': o, 'variant': variant,
-                                  'rule': spec.rule, 'seed': spec.seed})
-    writer = None
-    clock = [_bag_end(spec.bag) if spec.bag is not None else 0.0]  # the bag's timeline so far
-    if spec.bag is not None:
-        from graspq_core.bags import BagWriter
-        writer = BagWriter(spec.bag, append=True, static_transforms=_static_frames(spec)).open()
-    new_file = not table.exists() or table.stat().st_size == 0
-    counts = {'SUCCESS': 0, 'FAIL': 0, 'UNKNOWN': 0}
-    sim_s, tries = 0.0, 0
-    jobs = os.cpu_count() if spec.jobs is None else int(spec.jobs)
+    chosen = select(entries, feasible, int(spec.top), spec.selection,
+                    np.random.default_rng(spec.seed))
+    table = spec.table_dir / 'tries.csv'
+    done = done_clusters(table)
+    tasks = cluster_tasks(spec, chosen, feasible, done)
+    log = TryLog(table, spec.bag, _static_frames(spec) if spec.bag is not None else (),
+                 {c.id: m for c, m, _ in chosen})
     exec_start = time.perf_counter()
-    bar = tqdm(total=len(tasks), file=sys.stderr, disable=None if progress else True,
-               desc=f'{spec.object_spec.get("name")} x {spec.hand}', unit='cluster')
-    try:
-        with open(table, 'a', newline='', encoding='utf-8') as f:
-            csv_writer = csv.DictWriter(f, fieldnames=list(TRY_COLUMNS))
-            if new_file:
-                csv_writer.writeheader()
-
-            def consume(out):
-                nonlocal sim_s, tries
-                results = out['results']
-                cluster_label = label([r.record.score for r in results])
-                for r in results:
-                    row = try_row(r.record, cand_metrics.get(r.record.candidate_id),
-                                  cluster_label=cluster_label)
-                    csv_writer.writerow({k: _cell(v) for k, v in row.items()})
-                    counts[r.record.score] += 1
-                    sim_s += r.sim_time
-                    tries += 1
-                f.flush()
-                if writer is not None:
-                    for r in results:
-                        writer.write_try(*_on_timeline(r, clock))
-                bar.update(1)
-                bar.set_postfix(tries=tries, ok=counts['SUCCESS'], fail=counts['FAIL'],
-                                nv=counts['UNKNOWN'])
-
-            if jobs == 1 or len(tasks) <= 1:
-                worker.init(_settings(spec))
-                for task in tasks:
-                    consume(worker.run_cluster_task(task))
-            else:
-                ctx = multiprocessing.get_context('spawn')
-                with ProcessPoolExecutor(min(jobs, len(tasks)), mp_context=ctx,
-                                         initializer=worker.init,
-                                         initargs=(_settings(spec),)) as pool:
-                    futures = [pool.submit(worker.run_cluster_task, t) for t in tasks]
-                    for future in as_completed(futures):
-                        consume(future.result())
-    finally:
-        bar.close()
-        if writer is not None:
-            writer.close()
+    jobs = max(1, min(default_jobs(spec.jobs), len(tasks)))
+    with log, LocalEngine(jobs, worker.init, (_settings(spec),)) as engine, \
+            engine_progress(len(tasks), f'{spec.object_spec.get("name")} x {spec.hand}',
+                            'cluster', progress) as bar:
+        for _, out in engine.as_completed(worker.run_cluster_task, tasks):
+            log.write_cluster(out['results'])
+            bar.update(1)
+            bar.set_postfix(tries=log.tries, ok=log.counts['SUCCESS'], fail=log.counts['FAIL'],
+                            nv=log.counts['UNKNOWN'])
     execution_s = time.perf_counter() - exec_start
-    rows = read_tries_csv(str(table)) if table.exists() else []
-    groups = labels_by((r['group_id'] for r in rows), (r['score'] for r in rows))
-    for row in rows:
-        row['group_label'] = groups.get(row['group_id'], '')
-    if rows:
-        write_tries_csv(rows, table)
-    elapsed = time.perf_counter() - start
+    rows, groups = label_groups(table)
     clusters_seen = {row['cluster_id']: row['cluster_label'] for row in rows}
+    tries = log.tries
     return {'object': spec.object_spec.get('name'), 'hand': spec.hand, 'selection': spec.selection,
             'candidates': len(chosen),
             'candidates_feasible': sum(1 for v in feasible.values() if v),
             'candidates_total': len(entries), 'clusters': len(tasks),
-            'clusters_skipped': len(done), 'tries': tries, 'scores': counts,
-            'not_valid_share': counts['UNKNOWN'] / tries if tries else 0.0,
+            'clusters_skipped': len(done), 'tries': tries, 'scores': dict(log.counts),
+            'not_valid_share': log.counts['UNKNOWN'] / tries if tries else 0.0,
             'cluster_labels': count_labels(clusters_seen.values()),
             'group_labels': count_labels(groups.values()),
-            'elapsed_s': elapsed, 'execution_s': execution_s, 'sim_s': sim_s,
-            'sim_per_wall': sim_s / execution_s if execution_s > 0 and tries else 0.0,
+            'elapsed_s': time.perf_counter() - start, 'execution_s': execution_s,
+            'sim_s': log.sim_s,
+            'sim_per_wall': log.sim_s / execution_s if execution_s > 0 and tries else 0.0,
             'table': str(table), 'bag': None if spec.bag is None else str(spec.bag)}
-
-
-def _bag_end(bag):
-    """s, the last message time of an existing bag (0 for a new or empty one)."""
-    from graspq_core.bags import bag_info
-    if not (Path(bag) / 'metadata.yaml').exists():
-        return 0.0
-    return bag_info(bag)['end_ns'] * 1e-9
-
-
-def _on_timeline(result, clock, gap=1.0):
-    """(record, stream) of a try shifted to start ``gap`` s after ``clock[0]``, which advances.
-
-    Workers keep their own simulation clocks; laid end to end in arrival order, the bag's tries
-    replay one after the other instead of overlapping."""
-    import copy
-    record = copy.copy(result.record)
-    start = record.stamp - result.sim_time
-    delta = clock[0] + gap - start
-    record.stamp = record.stamp + delta
-    clock[0] = record.stamp
-    stream = None
-    if result.stream is not None:
-        stream = {key: [(t + delta,) + tuple(rest) for t, *rest in values]
-                  for key, values in result.stream.items()}
-    return record, stream
 
 
 def summary_json(summary):

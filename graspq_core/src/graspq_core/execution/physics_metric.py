@@ -9,14 +9,14 @@ The compute cost per candidate is measured and reported beside the rate.
 """
 
 import os
-import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
-import multiprocessing
 
 import numpy as np
 
+from graspq_core.engine import LocalEngine
+from graspq_core.engine import progress as engine_progress
 from graspq_core.errors import InputError
+from graspq_core.execution.worker import cached_world
 
 
 def perturbed(candidate, rng, sigma_t=0.01, sigma_r=0.1):
@@ -49,19 +49,9 @@ def physics_rate(world, kin, candidate, n=30, orientation_id=0, seed=0, sigma_t=
     return rate, len(valid), time.perf_counter() - start
 
 
-_WORLDS = {}
-
-
 def _task(task):
-    from graspq_core.execution.arm import ArmKinematics
-    from graspq_core.execution.world import World
-    from graspq_core.objects import load_object
-    key = (task['object_id'], task['hand'], task['variant'])
-    if key not in _WORLDS:
-        world = World.create(load_object(task['object_id'], variant=task['variant']),
-                             task['hand'])
-        _WORLDS[key] = (world, ArmKinematics(world.urdf_path, world.cfg.arm))
-    world, kin = _WORLDS[key]
+    world, kin = cached_world({'name': task['object_id'], 'variant': task['variant']},
+                              task['hand'])
     rate, valid, seconds = physics_rate(world, kin, task['candidate'], task['n'],
                                         task['orientation_id'], task['seed'])
     return task['group_id'], rate, valid, seconds
@@ -76,7 +66,6 @@ def annotate(data_dir, n=30, objects=None, seed=0, jobs=None, progress=True):
     held-out test objects); other rows keep NaN.
     """
     import pandas as pd
-    from tqdm import tqdm
 
     from graspq_core.execution.campaign import candidates_from_table
     from graspq_core.hands import load_hand
@@ -102,15 +91,12 @@ def annotate(data_dir, n=30, objects=None, seed=0, jobs=None, progress=True):
                 tasks.append({'object_id': object_id, 'hand': hand, 'variant': 'light',
                               'candidate': cand, 'group_id': row.group_id, 'n': n,
                               'orientation_id': int(row.orientation_id), 'seed': seed})
-    jobs = jobs or os.cpu_count()
     results = {}
-    ctx = multiprocessing.get_context('spawn')
-    with ProcessPoolExecutor(jobs, mp_context=ctx) as pool:
-        for group_id, rate, valid, seconds in tqdm(pool.map(_task, tasks), total=len(tasks),
-                                                   desc='physics metric', unit='candidate',
-                                                   file=sys.stderr,
-                                                   disable=None if progress else True):
+    with LocalEngine(jobs) as engine, \
+            engine_progress(len(tasks), 'physics metric', 'candidate', progress) as bar:
+        for group_id, rate, valid, seconds in engine.map(_task, tasks):
             results[group_id] = (rate, valid, seconds)
+            bar.update(1)
     # earlier annotations of other objects are kept
     for column, pick in (('physics_success_rate', 0), ('physics_seconds', 2)):
         new = table.group_id.map(lambda g: results[g][pick] if g in results else np.nan)

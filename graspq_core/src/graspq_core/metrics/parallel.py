@@ -11,17 +11,18 @@ batches; a script that calls :func:`evaluate_batch` at import time (no
 calling process with a warning.
 """
 
-from concurrent.futures import ProcessPoolExecutor
-from concurrent.futures.process import BrokenProcessPool
-import multiprocessing
 import sys
+from concurrent.futures.process import BrokenProcessPool
 
 import numpy as np
 
+from graspq_core.engine import EngineUnavailable, LocalEngine
 from graspq_core.errors import InputError
 from graspq_core.metrics.inputs import GraspInput, as_grasp_input
+from graspq_core.metrics.kernel import RawBatch, raw_batch
 
-_POOLS = {}
+#: The metrics' engines, one per worker count, kept for later batches (:func:`shutdown`).
+_ENGINES = {}
 _FIELDS = ('points', 'normals', 'joint_origin', 'joint_axis', 'joint_revolute',
            'joint_position', 'joint_lower', 'joint_upper')
 
@@ -90,21 +91,24 @@ def unpack(packed):
 
 
 def _work(packed, raw_items):
-    from graspq_core.metrics.evaluate import _raw_batch
-    return _raw_batch(unpack(packed) + raw_items)
+    return raw_batch(unpack(packed) + raw_items)
 
 
 def has_pool(jobs):
     """Whether a pool of ``jobs`` workers is already running."""
-    return jobs in _POOLS
+    return jobs in _ENGINES and _ENGINES[jobs].started
 
 
-def _pool(jobs):
-    pool = _POOLS.get(jobs)
-    if pool is None:
-        pool = ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context('spawn'))
-        _POOLS[jobs] = pool
-    return pool
+def _engine(jobs):
+    if jobs not in _ENGINES:
+        _ENGINES[jobs] = LocalEngine(jobs)
+    return _ENGINES[jobs]
+
+
+def shutdown():
+    """Stop every worker pool of the metrics."""
+    while _ENGINES:
+        _ENGINES.popitem()[1].close()
 
 
 def _prepare(items, start):
@@ -142,31 +146,25 @@ def run(items, jobs, size=None, on_chunk=None):
 
     Returns
     -------
-    the ``_raw_batch`` tuple for all items in order, or None when the pool could not run
+    RawBatch of all items in order, or None when the workers could not run
     """
-    from graspq_core.metrics.evaluate import _empty_raw
-    out = _empty_raw(len(items))
-    pool = _pool(jobs)
+    out = RawBatch.empty(len(items))
+    engine = _engine(jobs)
     pending = []
     try:
         for start, stop in chunk_bounds(len(items), jobs, size):
             packed, raw, order, errors = _prepare(items[start:stop], start)
-            out[5].extend(errors)
-            pending.append((pool.submit(_work, packed, raw), order, stop - start))
+            out.errors.extend(errors)
+            pending.append((engine.submit(_work, packed, raw), order, stop - start))
         for future, order, count in pending:
-            values, closure, area, volume, n_contacts, errors = future.result()
-            order = np.asarray(order, dtype=int)
-            if order.size:
-                out[0][order], out[1][order], out[2][order] = values, closure, area
-                out[3][order], out[4][order] = volume, n_contacts
-            out[5].extend((int(order[i]), msg) for i, msg in errors)
+            out.put(order, future.result())
             if on_chunk:
                 on_chunk(count)
-    except BrokenProcessPool:
-        _POOLS.pop(jobs, None)
+    except (EngineUnavailable, BrokenProcessPool):
+        _ENGINES.pop(jobs, None).close()
         print('graspq metrics: warning: the process pool could not start (is the caller '
               "guarded by if __name__ == '__main__'?); evaluating in this process",
               file=sys.stderr)
         return None
-    out[5].sort()
+    out.errors.sort()
     return out

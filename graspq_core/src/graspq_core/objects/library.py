@@ -121,7 +121,7 @@ def _canonical(mesh, up=None):
     return mesh
 
 
-@lru_cache(maxsize=None)
+@lru_cache(maxsize=64)  # the built-ins are a fixed set of 24
 def _builtin_mesh(object_id):
     spec = BUILTINS[object_id]
     if spec.mesh.startswith('pybullet:'):

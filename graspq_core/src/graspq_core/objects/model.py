@@ -7,6 +7,7 @@ import numpy as np
 import trimesh
 from scipy.spatial.transform import Rotation
 
+from graspq_core.caching import BoundedCache
 from graspq_core.errors import InputError
 from graspq_core.objects import cache
 
@@ -15,7 +16,8 @@ from graspq_core.objects import cache
 LARGE_SIZE = 0.25
 SMALL_SIZE = 0.08
 
-_STABLE_POSES = {}
+#: Stable poses by mesh geometry (the light and heavy variants share theirs).
+_STABLE_POSES = BoundedCache(256)
 
 
 def size_class(extents):
@@ -132,10 +134,7 @@ class ObjectModel:
     @cached_property
     def _stable_poses(self):
         # Keyed by geometry: the light and heavy variants (uniform density) share their poses.
-        key = cache.mesh_key(self.mesh)
-        if key not in _STABLE_POSES:
-            _STABLE_POSES[key] = self._compute_stable_poses()
-        return _STABLE_POSES[key]
+        return _STABLE_POSES.get(cache.mesh_key(self.mesh), self._compute_stable_poses)
 
     def _compute_stable_poses(self):
         transforms, probabilities = trimesh.poses.compute_stable_poses(

@@ -1,0 +1,146 @@
+"""The ten-step lift protocol of thesis 5.5.2: one try of a candidate, against a robot.
+
+Steps (``constants.PROTOCOL_STEPS``): INITIAL_POSE, ESTIMATE_POSE, CHECK_FEASIBLE, APPROACH,
+CLOSE, LIFT, HOLD, PLACE, OPEN, RETURN, one function each in :mod:`.steps`. Every try ends with a
+score (SUCCESS, FAIL, or UNKNOWN = Not valid), the step its outcome was decided at (``last_step``;
+RETURN for a try that ran through) and a reason code from :data:`REASONS`. The steps talk to a
+:class:`~graspq_core.execution.robot.Robot`; :func:`run_try` runs them on the simulated one.
+"""
+
+import numpy as np
+
+from graspq_core import constants
+from graspq_core.execution.feasibility import feasible
+from graspq_core.execution.protocol import steps
+from graspq_core.execution.protocol.reasons import REASONS
+from graspq_core.execution.protocol.state import TryResult, TryState
+from graspq_core.execution.protocol.steps import lift_height
+from graspq_core.execution.sim_robot import SimRobot, keep_squeezing
+from graspq_core.types import ExperimentalGrasp, Pose
+
+__all__ = ['REASONS', 'TryResult', 'TryState', 'feasible', 'keep_squeezing', 'lift_height',
+           'run_protocol', 'run_try']
+
+#: Steps 1-7 in order: (name, function); a function's reason code ends the try.
+SCORED_STEPS = (('INITIAL_POSE', steps.initial_pose), ('ESTIMATE_POSE', steps.estimate_pose),
+                ('CHECK_FEASIBLE', steps.check_feasible), ('APPROACH', steps.approach),
+                ('CLOSE', steps.close), ('LIFT', steps.lift), ('HOLD', steps.hold))
+
+
+def run_try(world, kin, candidate, orientation_id=0, rng=None, try_index=0, ids=None,
+            on_step=None, cancel=None, record_stream=True, estimate_pose=None):
+    """Run the ten-step protocol once in the simulated world.
+
+    Parameters
+    ----------
+    world : execution.world.World
+    kin : execution.arm.ArmKinematics of the same robot
+    candidate, orientation_id, rng, try_index, ids, on_step, cancel, record_stream,
+    estimate_pose : as :func:`run_protocol`
+
+    Returns
+    -------
+    TryResult
+    """
+    return run_protocol(SimRobot(world, kin), candidate, orientation_id, rng, try_index, ids,
+                        on_step, cancel, record_stream, estimate_pose)
+
+
+def run_protocol(robot, candidate, orientation_id=0, rng=None, try_index=0, ids=None,
+                 on_step=None, cancel=None, record_stream=True, estimate_pose=None):
+    """Run the ten-step protocol once on a robot.
+
+    Parameters
+    ----------
+    robot : execution.robot.Robot
+    candidate : candidates.Candidate (hand base pose in the object frame, preshape)
+    orientation_id : int, which stable pose the object rests in
+    rng : numpy.random.Generator or None, draws the tracking and arm noise
+    try_index : int
+    ids : dict or None with 'try_id', 'cluster_id', 'group_id' (defaults derived from the candidate)
+    on_step : callable(step_name, try_index) or None, called as each step starts
+    cancel : callable() -> bool or None, polled between steps; when it returns True the try
+        stops, releasing the object first if the hand may hold it
+    record_stream : bool, sample the try's time series (:attr:`TryResult.stream`)
+    estimate_pose : callable(true Pose) -> Pose or None, or None; step 2's pose estimate (world
+        frame), e.g. from a live tracker; None (the default) uses the robot's tracker. A callable
+        returning None makes the try Not valid (``no_pose_estimate``)
+
+    Returns
+    -------
+    TryResult
+    """
+    rng = np.random.default_rng() if rng is None else rng
+    stream_rng = np.random.default_rng(rng.integers(2 ** 63))
+    state = _new_state(robot, candidate, orientation_id, rng, try_index, ids)
+    stream = None
+    if record_stream:
+        stream = robot.start_stream(float(robot.cfg.protocol.record_rate), stream_rng)
+    try:
+        return _run(robot, state, on_step, cancel, estimate_pose, stream)
+    finally:
+        robot.stop_stream()
+
+
+def _new_state(robot, candidate, orientation_id, rng, try_index, ids):
+    obj, hand = robot.obj, robot.hand
+    ids = dict(ids or {})
+    cluster_id = ids.get('cluster_id', constants.cluster_id(candidate.id, orientation_id,
+                                                           obj.variant))
+    rest = robot.expected_object_pose(orientation_id)
+    record = ExperimentalGrasp(
+        try_id=ids.get('try_id', constants.try_id(cluster_id, try_index)),
+        candidate_id=candidate.id, cluster_id=cluster_id,
+        group_id=ids.get('group_id', constants.group_id(candidate.id)), try_index=try_index,
+        object_id=obj.id, variant=obj.variant, hand=hand.name, object_mass=float(obj.mass),
+        object_volume=float(obj.volume), orientation_id=int(orientation_id),
+        gravity=steps.gravity_in_object(rest), estimated_object_pose=Pose.from_matrix(rest),
+        true_object_pose=Pose.from_matrix(rest), hand_pose=Pose.from_matrix(np.eye(4)),
+        joint_names=tuple(robot.joint_names), lift_height=lift_height(obj, robot.cfg))
+    return TryState(record=record, candidate=candidate, orientation_id=int(orientation_id),
+                    try_index=try_index, rng=rng, q_open=robot.open_configuration(
+                        candidate.preshape), start_clock=robot.clock)
+
+
+def _run(robot, state, on_step, cancel, estimate_pose, stream):
+    record = state.record
+
+    def enter(name):
+        state.steps.append(name)
+        if on_step is not None:
+            on_step(name, state.try_index)
+
+    def result(cancelled=False):
+        record.stamp = robot.clock
+        return TryResult(record, robot.clock - state.start_clock, state.steps, cancelled,
+                         stream)
+
+    def finish(reason, step, cancelled=False):
+        record.score = REASONS[reason][0]
+        record.reason = reason
+        record.last_step = step
+        return result(cancelled)
+
+    for name, step in SCORED_STEPS:
+        enter(name)
+        reason = step(robot, state, estimate_pose) if name == 'ESTIMATE_POSE' else \
+            step(robot, state)
+        if reason is not None:
+            if state.holding:  # failed with the object in the hand: let it go
+                state.decided = True
+                steps.release(robot, state, enter, place=False)
+            return finish(reason, name)
+        if name == 'HOLD':
+            record.score, record.reason, record.last_step = 'SUCCESS', 'ok', 'HOLD'
+        if cancel is not None and cancel():
+            if state.holding:
+                steps.release(robot, state, enter, place=True)
+            if state.decided:
+                return result(True)
+            return finish('cancelled', state.steps[-1], cancelled=True)
+    steps.release(robot, state, enter, place=True)
+    if cancel is not None and cancel():
+        return result(True)
+    enter('RETURN')
+    steps.return_home(robot, state)
+    return finish('ok', 'RETURN')

@@ -1,0 +1,21 @@
+"""Reason codes of a try: how each try of the lift protocol ended, and its score."""
+
+#: Reason codes of a try: code -> (score, meaning).
+REASONS = {
+    'ok': ('SUCCESS', 'the object was still held after the 3 s hold'),
+    'ik_failed': ('UNKNOWN', 'no arm configuration reaches the pre-grasp or grasp pose within '
+                             'the IK tolerance (step 3)'),
+    'table_collision': ('UNKNOWN', 'the arm or hand would intersect the table at the pre-grasp '
+                                   'or grasp pose (step 3)'),
+    'collision_on_approach': ('UNKNOWN', 'the hand touched the object at the pre-grasp pose, or '
+                                         'pushed it away while moving to the grasp pose (step 4)'),
+    'approach_failed': ('UNKNOWN', 'the arm ended farther than reach_tolerance from the grasp '
+                                   'pose (step 4)'),
+    'object_moved_before_close': ('UNKNOWN', 'the object moved on its own before the hand '
+                                             'closed (unstable resting pose, step 4)'),
+    'no_contact_on_close': ('FAIL', 'the closed hand does not touch the object (step 5)'),
+    'slipped_on_lift': ('FAIL', 'the object was not lifted with the hand (step 6)'),
+    'dropped_on_hold': ('FAIL', 'the object fell out of the hand during the hold (step 7)'),
+    'cancelled': ('UNKNOWN', 'the try was cancelled before its score was known'),
+    'no_pose_estimate': ('UNKNOWN', 'no object pose estimate arrived from the tracker (step 2)'),
+}
