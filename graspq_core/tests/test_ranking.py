@@ -66,3 +66,29 @@ def test_unknown_names_are_input_errors(pipeline):
         pipeline.generate('no_such_object', 'barrett', 5)
     with pytest.raises(InputError):
         pipeline.generate('box', 'no_such_hand', 5)
+
+
+def test_reachable_only_keeps_grasps_the_executor_can_start(pipeline, predictor):
+    from graspq_core.execution.feasibility import feasible
+    checker = pipeline.reachability('box', 'barrett')
+    pose = Pose.from_matrix(checker.world.resting_pose(0), 'world')
+    full = pipeline.rank_detailed('box', 'barrett', predictor, 100, max_candidates=40, seed=4,
+                                  object_pose=pose)
+    loose = pipeline.rank_detailed('box', 'barrett', predictor, 100, max_candidates=40, seed=4,
+                                   object_pose=pose, reachable_only=False)
+    unreachable = sum(full.dropped.get(k, 0) for k in ('ik_failed', 'table_collision'))
+    assert unreachable > 0 and full.n_evaluated + unreachable == loose.n_evaluated
+    assert sum(v for k, v in full.dropped.items() if k != 'below_support') \
+        + full.n_evaluated == full.n_candidates
+    for g in full.ranked:
+        # the joints it carries reach the grasp, and step 3's check agrees at this pose
+        assert g.reach.reason == 'ok' and g.reach.q_grasp.shape == (7,)
+        assert feasible(checker.world, checker.kin, g.reach.grasp, g.candidate.preshape,
+                        closed=g.candidate.closed_joints, lift=checker.lift)[0] == 'ok'
+    # the model sees where gravity points in the object frame and the object's mass
+    from graspq_core.execution.world import gravity_in_object
+    assert np.allclose([full.context[f'gravity_{a}'] for a in 'xyz'],
+                       gravity_in_object(pose.matrix()))
+    assert full.context['object_mass'] == pytest.approx(pipeline.object('box').mass)
+    with pytest.raises(InputError, match='mass'):
+        pipeline.rank_detailed('box', 'barrett', predictor, 1, object_pose=pose, object_mass=-1)

@@ -7,6 +7,7 @@ hands in its own pybullet client, so concurrent requests do not share simulation
 
 import math
 import threading
+from collections import Counter
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,12 +19,15 @@ from graspq_core.metrics.adapters import evaluate_contacts
 
 @dataclass
 class RankedGrasp:
-    """One entry of a ranking: the candidate, its closure and its prediction (dict)."""
+    """One entry of a ranking: the candidate, its closure, its prediction (dict) and, when the
+    ranking checked it, the arm's verdict (:class:`~graspq_core.execution.reachability.Reach`:
+    joints at the pre-grasp and grasp poses, ready for the executor)."""
 
     rank: int
     candidate: object
     closure: object
     prediction: dict
+    reach: object = None
 
 
 class GraspPipeline:
@@ -106,12 +110,11 @@ class GraspPipeline:
         The support is the horizontal plane through the object's lowest point in
         ``object_pose.frame_id``; each hand link's bounding box must stay ``clearance`` above it.
         """
-        from graspq_core.hands.bullet import HandBody
+        from graspq_core.closure import get_scene
         client = self._client()
-        bodies = self._local.bodies
-        if hand.name not in bodies:
-            bodies[hand.name] = HandBody(hand, client)
-        body = bodies[hand.name]
+        # the closure scene's own hand body: a body added behind the scene's back would break
+        # the saved state it restores before every closing
+        body = get_scene(client).hand(hand)
         world = object_pose.matrix()
         vertices = np.asarray(obj.mesh.vertices, float)
         support = float((vertices @ world[:3, :3].T + world[:3, 3])[:, 2].min()) + clearance
@@ -124,8 +127,7 @@ class GraspPipeline:
             lowest = min(pb.getAABB(body.body, link, physicsClientId=client)[0][2]
                          for link in links)
             keep.append(lowest >= support)
-        body.place((0.0, -50.0, 50.0), (0.0, 0.0, 0.0, 1.0))  # out of the closure scene's way
-        return keep
+        return keep  # the scene restores its parked state before the next closing
 
     def evaluate(self, object_id, candidates, friction=0.0):
         """Close each candidate's hand on the fixed object. Returns list[closure.ClosureResult]."""
@@ -165,33 +167,119 @@ class GraspPipeline:
                         'success_probability': p['success_probability']})
         return out
 
+    def reachability(self, object_id, hand, variant=None):
+        """This thread's :class:`~graspq_core.execution.reachability.ReachabilityChecker` of an
+        object and hand (the executor's arm, table and checks; built once per thread)."""
+        from graspq_core.caching import BoundedCache
+        from graspq_core.execution.reachability import ReachabilityChecker
+        cache = getattr(self._local, 'checkers', None)
+        if cache is None:
+            cache = self._local.checkers = BoundedCache(4, on_evict=lambda c: c.close())
+        obj, model = self.object(object_id, variant), self.hand(hand)
+        return cache.get((object_id, variant, model.name),
+                         lambda: ReachabilityChecker(obj, model))
+
     def rank(self, object_id, hand, predictor, max_grasps, min_success_probability=0.0,
-             max_candidates=0, seed=0, object_pose=None):
+             max_candidates=0, seed=0, object_pose=None, object_mass=None,
+             reachable_only=True):
         """Generate, close, predict and sort by predicted success (highest first).
 
-        object_pose : types.Pose or None, drops candidates reaching below the table (see
-            :meth:`generate_counted`)
+        See :meth:`rank_detailed`; returns (list[RankedGrasp], n_candidates, n_evaluated).
+        """
+        result = self.rank_detailed(object_id, hand, predictor, max_grasps,
+                                    min_success_probability, max_candidates, seed, object_pose,
+                                    object_mass, reachable_only)
+        return result.ranked, result.n_candidates, result.n_evaluated
 
-        Returns (list[RankedGrasp], n_candidates, n_evaluated). Grasps whose closure failed
-        (in collision, no contact) are not ranked.
+    def rank_detailed(self, object_id, hand, predictor, max_grasps, min_success_probability=0.0,
+                      max_candidates=0, seed=0, object_pose=None, object_mass=None,
+                      reachable_only=True):
+        """Generate, close, keep what the arm can execute, predict and sort by predicted success.
+
+        Parameters
+        ----------
+        object_pose : types.Pose or None, the object's pose in the executor's world frame (z up,
+            resting on the table); drops candidates reaching below the table and, with
+            ``reachable_only``, those the arm cannot execute there (IK of the pre-grasp, grasp
+            and lifted poses, robot clear of the table: step 3 of the protocol without noise)
+        object_mass : float or None, kg (None: the object's own, from the library or its
+            density); with the object pose it gives the model's context (mass, volume, gravity
+            in the object frame)
+        reachable_only : bool
+
+        Returns
+        -------
+        Ranking
         """
         if max_grasps <= 0:
             raise InputError(f'max_grasps must be > 0, got {max_grasps}')
         if not 0.0 <= min_success_probability <= 1.0:
             raise InputError('min_success_probability must be in [0, 1]')
-        candidates = self.generate(object_id, hand, max_candidates, seed, object_pose)
+        if object_mass is not None and not (math.isfinite(object_mass) and object_mass > 0):
+            raise InputError(f'object mass must be a positive number of kg, got {object_mass}')
+        candidates, below = self.generate_counted(object_id, hand, max_candidates, seed,
+                                                  object_pose)
+        dropped = Counter({'below_support': below} if below else {})
         closures = self.evaluate(object_id, candidates)
-        usable = [(c, r) for c, r in zip(candidates, closures)
-                  if r.status == 'ok' and r.metrics is not None]
-        rows = [{**r.metrics.raw, 'force_closure': r.metrics.force_closure} for _, r in usable]
+        usable = []
+        for c, r in zip(candidates, closures):
+            if r.status != 'ok' or r.metrics is None:
+                dropped[r.status if r.status != 'ok' else 'no_metrics'] += 1
+                continue
+            reach = None
+            if object_pose is not None and reachable_only:
+                c.closed_joints = dict(zip(r.grasp.joint_names,
+                                           map(float, r.grasp.joint_positions)))
+                reach = self.reachability(object_id, hand).check(c, object_pose.matrix())
+                if reach.reason != 'ok':
+                    dropped[reach.reason] += 1
+                    continue
+            usable.append((c, r, reach))
+        obj = self.object(object_id)
+        context = ranking_context(obj, object_pose, object_mass)
+        rows = [{**r.metrics.raw, 'force_closure': r.metrics.force_closure, **context}
+                for _, r, _ in usable]
         predictions = self.predict(predictor, rows)
         order = sorted(range(len(usable)), key=lambda i: -predictions[i]['success_probability'])
         ranked = []
         for i in order:
             if predictions[i]['success_probability'] < min_success_probability:
+                dropped['below_min_success'] += 1
                 continue
-            c, r = usable[i]
-            ranked.append(RankedGrasp(len(ranked) + 1, c, r, predictions[i]))
             if len(ranked) >= max_grasps:
                 break
-        return ranked, len(candidates), len(usable)
+            c, r, reach = usable[i]
+            ranked.append(RankedGrasp(len(ranked) + 1, c, r, predictions[i], reach))
+        return Ranking(ranked, len(candidates), len(usable), dict(dropped), context)
+
+
+def ranking_context(obj, object_pose=None, object_mass=None):
+    """The model's context features of a ranking (thesis QMOG): object mass (kg), volume (m^3)
+    and the gravity direction in the object frame (from the object pose; straight down the object
+    frame's -z when no pose is given)."""
+    from graspq_core.execution.world import gravity_in_object
+    gravity = (np.array([0.0, 0.0, -1.0]) if object_pose is None
+               else gravity_in_object(object_pose.matrix()))
+    return {'object_mass': float(obj.mass if object_mass is None else object_mass),
+            'object_volume': float(obj.volume),
+            'gravity_x': float(gravity[0]), 'gravity_y': float(gravity[1]),
+            'gravity_z': float(gravity[2])}
+
+
+@dataclass
+class Ranking:
+    """The answer of :meth:`GraspPipeline.rank_detailed`.
+
+    ranked : list of RankedGrasp, best first
+    n_candidates : int, generated (after the support filter)
+    n_evaluated : int, closed with metrics (and reachable, when checked)
+    dropped : dict reason -> count: 'below_support', 'in_collision', 'no_contact', 'error',
+        'no_metrics', 'ik_failed', 'table_collision', 'below_min_success'
+    context : dict, the context features given to the model
+    """
+
+    ranked: list
+    n_candidates: int
+    n_evaluated: int
+    dropped: dict
+    context: dict

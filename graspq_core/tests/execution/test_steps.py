@@ -74,3 +74,18 @@ def test_lift_without_a_grasp_slips(setup):
     assert steps.check_feasible(robot, state) is None
     robot.move_joints(state.q_pre)   # the open hand 8 cm above the box: nothing to lift
     assert steps.lift(robot, state) == 'slipped_on_lift'
+
+
+def test_a_post_closure_verdict_releases_instead_of_lifting(scenes):
+    from graspq_core.execution.protocol import run_try
+    scene = scenes('box', 'light')
+    orientation = upright_orientation(scene.obj)
+    candidate = top_down_candidate(scene.world, orientation, standoff=0.01)
+    seen, closed = [], []
+    result = run_try(scene.world, scene.kin, candidate, orientation, np.random.default_rng(0),
+                     on_step=lambda s, i: seen.append(s), record_stream=False,
+                     after_close=lambda record: closed.append(record.contacts) or True)
+    assert closed and closed[0]            # called once, with the contacts of the closed hand
+    assert (result.record.score, result.record.reason) == ('UNKNOWN', 'predicted_to_fail')
+    assert seen[-2:] == ['CLOSE', 'OPEN'] and 'LIFT' not in seen
+    assert result.record.last_step == 'CLOSE' and np.isfinite(result.record.metrics['QA1'])

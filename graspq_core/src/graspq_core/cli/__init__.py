@@ -24,6 +24,7 @@ COMMAND_MODULES = (
     'graspq_core.cli.execute',
     'graspq_core.cli.campaign',
     'graspq_core.cli.relabel',
+    'graspq_core.cli.rank',
     'graspq_core.cli.up',
 )
 

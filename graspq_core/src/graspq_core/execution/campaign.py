@@ -191,6 +191,7 @@ def select(entries, feasible, top, strategy, rng):
 def feasible_orientations(spec, entries, progress=True):
     """dict candidate id -> orientation ids whose step-3 check passes with the true pose."""
     from graspq_core.execution.feasibility import feasible
+    from graspq_core.execution.protocol import lift_height
     worker.init(_settings(spec))
     world, kin = worker.get_world(spec.variants[0])
     n_poses = len(world.obj.stable_poses())
@@ -202,6 +203,7 @@ def feasible_orientations(spec, entries, progress=True):
     else:
         wanted = list(range(min(int(spec.orientations), n_poses)))
     clearance = float(world.cfg.protocol.select_clearance)
+    lift = lift_height(world.obj, world.cfg)
     out = {}
     for cand, _, _ in engine_progress(len(entries), 'feasibility', 'cand', progress,
                                       iterable=entries):
@@ -209,7 +211,7 @@ def feasible_orientations(spec, entries, progress=True):
         for o in wanted:
             grasp = world.resting_pose(o) @ cand.pose.matrix()
             if feasible(world, kin, grasp, cand.preshape, clearance=clearance,
-                        closed=getattr(cand, 'closed_joints', None))[0] == 'ok':
+                        closed=getattr(cand, 'closed_joints', None), lift=lift)[0] == 'ok':
                 ok.append(o)
         out[cand.id] = ok
     return out

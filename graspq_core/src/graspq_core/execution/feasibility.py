@@ -1,8 +1,9 @@
 """Can the arm execute a grasp? Step 3 of the lift protocol, used by campaigns to pick candidates.
 
-A grasp pose is feasible when inverse kinematics reaches it and its pre-grasp (``protocol.
-pregrasp_distance`` back along the approach axis) within the reach tolerances, and neither the arm
-nor the hand touches the table at either pose (optionally with a clearance). When the static
+A grasp pose is feasible when inverse kinematics reaches it, its pre-grasp (``protocol.
+pregrasp_distance`` back along the approach axis) and, when asked, its lifted pose (``lift`` m
+straight up) within the reach tolerances, and neither the arm nor the hand touches the table at
+the pre-grasp or grasp pose (optionally with a clearance). When the static
 closure's closed joints are known, the fingers swept from the preshape to them at the grasp pose
 may not go deeper than ``protocol.sweep_penetration`` into the table: the static closure has no
 table, and fingers that wrap under a resting object would strike it, on a real robot too.
@@ -22,7 +23,7 @@ def translate_z(z):
 
 
 def feasible(world, kin, grasp, preshape=None, pregrasp_distance=None, clearance=0.0,
-             closed=None):
+             closed=None, lift=0.0):
     """Step 3's check for a grasp pose: reachable by IK and clear of the table.
 
     Leaves the arm in its initial pose.
@@ -36,6 +37,7 @@ def feasible(world, kin, grasp, preshape=None, pregrasp_distance=None, clearance
     clearance : float, m, the robot must stay this far from the table (0: not penetrating)
     closed : dict or None, joint name -> value the static closure closed to (the candidate's
         ``closed_joints``): checked by the finger sweep
+    lift : float, m, also reach the grasp pose raised by this much (0: not checked)
 
     Returns
     -------
@@ -50,6 +52,8 @@ def feasible(world, kin, grasp, preshape=None, pregrasp_distance=None, clearance
         return 'ik_failed', None, None
     q_grasp, ok_grasp, _ = kin.solve(grasp, q_pre)
     if not ok_grasp:
+        return 'ik_failed', None, None
+    if lift > 0 and not kin.solve(translate_z(float(lift)) @ grasp, q_grasp)[1]:
         return 'ik_failed', None, None
     reason = 'ok'
     if preshape is not None:

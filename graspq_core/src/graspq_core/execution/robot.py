@@ -60,9 +60,9 @@ class Robot(ABC):
 
     # -- arm -------------------------------------------------------------------------------
     @abstractmethod
-    def check_feasible(self, grasp, preshape, closed=None):
-        """Step 3: can the arm reach ``grasp`` (4, 4; world <- hand base) and its pre-grasp
-        clear of the table? Returns ``(reason, q_pre, q_grasp)``, reason one of 'ok',
+    def check_feasible(self, grasp, preshape, closed=None, lift=0.0):
+        """Step 3: can the arm reach ``grasp`` (4, 4; world <- hand base), its pre-grasp and its
+        pose raised by ``lift`` m, clear of the table? Returns ``(reason, q_pre, q_grasp)``, reason one of 'ok',
         'ik_failed', 'table_collision' (:func:`graspq_core.execution.feasibility.feasible`)."""
 
     @abstractmethod

@@ -82,8 +82,8 @@ class SimRobot(Robot):
         return noisy_pose(Pose.from_matrix(true_pose), noise, rng).matrix()
 
     # -- arm -------------------------------------------------------------------------------
-    def check_feasible(self, grasp, preshape, closed=None):
-        return feasible(self.world, self.kin, grasp, preshape, closed=closed)
+    def check_feasible(self, grasp, preshape, closed=None, lift=0.0):
+        return feasible(self.world, self.kin, grasp, preshape, closed=closed, lift=lift)
 
     def move_joints(self, q):
         self.world.set_arm(q, teleport_hand=True)

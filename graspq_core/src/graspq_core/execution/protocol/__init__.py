@@ -28,7 +28,7 @@ SCORED_STEPS = (('INITIAL_POSE', steps.initial_pose), ('ESTIMATE_POSE', steps.es
 
 
 def run_try(world, kin, candidate, orientation_id=0, rng=None, try_index=0, ids=None,
-            on_step=None, cancel=None, record_stream=True, estimate_pose=None):
+            on_step=None, cancel=None, record_stream=True, estimate_pose=None, after_close=None):
     """Run the ten-step protocol once in the simulated world.
 
     Parameters
@@ -36,18 +36,19 @@ def run_try(world, kin, candidate, orientation_id=0, rng=None, try_index=0, ids=
     world : execution.world.World
     kin : execution.arm.ArmKinematics of the same robot
     candidate, orientation_id, rng, try_index, ids, on_step, cancel, record_stream,
-    estimate_pose : as :func:`run_protocol`
+    estimate_pose, after_close : as :func:`run_protocol`
 
     Returns
     -------
     TryResult
     """
     return run_protocol(SimRobot(world, kin), candidate, orientation_id, rng, try_index, ids,
-                        on_step, cancel, record_stream, estimate_pose)
+                        on_step, cancel, record_stream, estimate_pose, after_close)
 
 
 def run_protocol(robot, candidate, orientation_id=0, rng=None, try_index=0, ids=None,
-                 on_step=None, cancel=None, record_stream=True, estimate_pose=None):
+                 on_step=None, cancel=None, record_stream=True, estimate_pose=None,
+                 after_close=None):
     """Run the ten-step protocol once on a robot.
 
     Parameters
@@ -65,6 +66,10 @@ def run_protocol(robot, candidate, orientation_id=0, rng=None, try_index=0, ids=
     estimate_pose : callable(true Pose) -> Pose or None, or None; step 2's pose estimate (world
         frame), e.g. from a live tracker; None (the default) uses the robot's tracker. A callable
         returning None makes the try Not valid (``no_pose_estimate``)
+    after_close : callable(ExperimentalGrasp) -> bool or None, called after step 5 with the
+        grasp as closed (contacts, joints, metrics); True releases the object instead of lifting
+        it and ends the try Not valid (``predicted_to_fail``): the post-closure model saving
+        robot time
 
     Returns
     -------
@@ -77,7 +82,7 @@ def run_protocol(robot, candidate, orientation_id=0, rng=None, try_index=0, ids=
     if record_stream:
         stream = robot.start_stream(float(robot.cfg.protocol.record_rate), stream_rng)
     try:
-        return _run(robot, state, on_step, cancel, estimate_pose, stream)
+        return _run(robot, state, on_step, cancel, estimate_pose, stream, after_close)
     finally:
         robot.stop_stream()
 
@@ -102,7 +107,7 @@ def _new_state(robot, candidate, orientation_id, rng, try_index, ids):
                         candidate.preshape), start_clock=robot.clock)
 
 
-def _run(robot, state, on_step, cancel, estimate_pose, stream):
+def _run(robot, state, on_step, cancel, estimate_pose, stream, after_close=None):
     record = state.record
 
     def enter(name):
@@ -130,6 +135,9 @@ def _run(robot, state, on_step, cancel, estimate_pose, stream):
                 state.decided = True
                 steps.release(robot, state, enter, place=False)
             return finish(reason, name)
+        if name == 'CLOSE' and after_close is not None and after_close(record):
+            steps.release(robot, state, enter, place=False)
+            return finish('predicted_to_fail', name)
         if name == 'HOLD':
             record.score, record.reason, record.last_step = 'SUCCESS', 'ok', 'HOLD'
         if cancel is not None and cancel():

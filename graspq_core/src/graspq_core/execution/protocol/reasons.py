@@ -3,8 +3,8 @@
 #: Reason codes of a try: code -> (score, meaning).
 REASONS = {
     'ok': ('SUCCESS', 'the object was still held after the 3 s hold'),
-    'ik_failed': ('UNKNOWN', 'no arm configuration reaches the pre-grasp or grasp pose within '
-                             'the IK tolerance (step 3)'),
+    'ik_failed': ('UNKNOWN', 'no arm configuration reaches the pre-grasp, grasp or lifted pose '
+                             'within the IK tolerance (step 3)'),
     'table_collision': ('UNKNOWN', 'the arm or hand would intersect the table at the pre-grasp '
                                    'or grasp pose (step 3)'),
     'collision_on_approach': ('UNKNOWN', 'the hand touched the object at the pre-grasp pose, or '
@@ -16,6 +16,8 @@ REASONS = {
     'no_contact_on_close': ('FAIL', 'the closed hand does not touch the object (step 5)'),
     'slipped_on_lift': ('FAIL', 'the object was not lifted with the hand (step 6)'),
     'dropped_on_hold': ('FAIL', 'the object fell out of the hand during the hold (step 7)'),
+    'predicted_to_fail': ('UNKNOWN', 'the post-closure model predicted the grasp below the '
+                                     "goal's threshold: released instead of lifted (step 5)"),
     'cancelled': ('UNKNOWN', 'the try was cancelled before its score was known'),
     'no_pose_estimate': ('UNKNOWN', 'no object pose estimate arrived from the tracker (step 2)'),
 }

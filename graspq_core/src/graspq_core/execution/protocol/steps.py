@@ -58,7 +58,7 @@ def check_feasible(robot, state):
     state.record.hand_pose = Pose.from_matrix(state.grasp)
     reason, state.q_pre, state.q_grasp = robot.check_feasible(
         state.grasp, state.candidate.preshape,
-        closed=getattr(state.candidate, 'closed_joints', None))
+        closed=getattr(state.candidate, 'closed_joints', None), lift=state.record.lift_height)
     return None if reason == 'ok' else reason
 
 
