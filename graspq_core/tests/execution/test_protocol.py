@@ -67,16 +67,17 @@ def test_same_seed_same_try_and_noise_makes_tries_differ(power):
 
 
 def test_fingertip_grasp_on_the_edge_of_a_heavy_toaster_fails(scenes):
-    # over one end of the 27 cm toaster, turned so that the fingertips catch its top edge
-    scene = scenes('toaster', 'heavy')
+    # over one end of the 27 cm toaster, turned so that the fingertips catch its top edge; lifted
+    # 15 cm (the default 25 cm of a large object puts a top grasp of it out of the arm's reach)
+    scene = scenes('toaster', 'heavy', config={'protocol': {'lift_height_large': 0.15}})
     orientation = upright_orientation(scene.obj)
     cand = top_down_candidate(scene.world, orientation, standoff=0.03, roll=np.pi / 2,
-                              offset=(0.12, 0.0))
+                              offset=(-0.12, 0.0))  # the end nearer the arm
     record = _try(scene, cand, orientation, [5, 0], record_stream=False).record
     assert record.score == 'FAIL'
     assert record.reason in ('slipped_on_lift', 'dropped_on_hold')
     assert record.last_step in ('LIFT', 'HOLD')
-    assert record.lift_height == pytest.approx(0.25)  # a large object
+    assert record.lift_height == pytest.approx(0.15)  # a large object, as configured
     assert record.contacts
 
 
@@ -87,9 +88,11 @@ def test_heavy_variant_of_a_marginal_grasp_fails_at_least_as_often(scenes):
         scene = scenes('bottle', variant)
         orientation = upright_orientation(scene.obj)
         cand = top_down_candidate(scene.world, orientation, standoff=0.03)
+        # the lifted pose is at the edge of the arm's reach: noise makes some tries Not valid
         records = [_try(scene, cand, orientation, [5, i], i, record_stream=False).record
-                   for i in range(3)]
-        assert all(r.score in ('SUCCESS', 'FAIL') for r in records)
+                   for i in range(6)]
+        records = [r for r in records if r.score in ('SUCCESS', 'FAIL')][:3]
+        assert len(records) == 3
         assert all(r.object_mass == scene.obj.mass for r in records)
         fails[variant] = sum(r.score == 'FAIL' for r in records)
     assert fails['heavy'] >= fails['light']
@@ -127,7 +130,8 @@ def test_hand_driven_into_the_object_is_a_collision_on_approach(power):
 
 def test_closing_far_above_the_object_touches_nothing_and_fails(power):
     scene, _, orientation = power
-    cand = top_down_candidate(scene.world, orientation, standoff=0.2)
+    # 15 cm above the box: beyond the reach of the fingertips (12 cm from the palm)
+    cand = top_down_candidate(scene.world, orientation, standoff=0.15)
     result = _try(scene, cand, orientation, 0, record_stream=False)
     record = result.record
     assert (record.score, record.reason, record.last_step) == ('FAIL', 'no_contact_on_close',
