@@ -153,3 +153,16 @@ def test_table_candidates_carry_the_static_closed_joints(table):
     closed = entries[0][0].closed_joints
     assert set(closed) >= {'f1_med_joint', 'f2_med_joint', 'f3_med_joint'}
     assert closed['f1_med_joint'] > 0.3  # closed on the box, not the open preshape
+
+
+def test_a_campaign_that_executes_nothing_says_why(table, tmp_path):
+    path, orientation = table
+    far = {'table': {'center_xy': [1.9, 0.0]}, 'object': {'xy': [1.9, 0.0]}}  # out of reach
+    spec = CampaignSpec(object_spec={'name': 'box'}, hand='barrett', top=2,
+                        candidates_path=str(path), orientation_ids=(orientation,),
+                        rule=StopRule.parse('1-2'), out_dir=str(tmp_path), jobs=1, config=far)
+    summary = run_campaign(spec, progress=False)
+    assert summary['tries'] == 0 and summary['clusters'] == 0
+    # both candidates closed, then both failed step 3 under their one orientation
+    assert summary['candidates_total'] == summary['candidates_closed'] == 2
+    assert summary['dropped'] == {'ik_failed': 2, 'infeasible': 2}

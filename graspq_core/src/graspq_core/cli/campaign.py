@@ -29,6 +29,10 @@ def _run(args):
     if args.json:
         print(json.dumps(summary, default=float))
     else:
+        for run in summary['runs']:
+            if not run['tries']:
+                print(f"{run['object']} x {run['hand']}: nothing executed; not executed: "
+                      + (', '.join(f'{k} {v}' for k, v in run['dropped'].items()) or 'none'))
         print(f"{summary['tries']} tries over {len(summary['objects'])} objects x "
               f"{len(summary['hands'])} hands: {summary['scores']}; "
               f"{summary['elapsed_s']:.0f} s; dataset {summary['table']}")

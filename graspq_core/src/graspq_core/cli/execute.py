@@ -46,6 +46,11 @@ def _execute(args):
               f'({100 * summary["not_valid_share"]:.0f} %); clusters {summary["cluster_labels"]}; '
               f'{summary["elapsed_s"]:.1f} s ({summary["execution_s"]:.1f} s executing, '
               f'{summary["sim_per_wall"]:.1f} simulated s per s)')
+        if summary['dropped']:
+            print('not executed: ' + ', '.join(f'{k} {v}' for k, v in summary['dropped'].items()))
+        if not summary['tries'] and not summary['clusters_skipped']:
+            print('nothing was executed: no candidate passed the closure and step 3 '
+                  '(see "not executed")')
         print(f'table: {summary["table"]}' + (f'  bag: {summary["bag"]}' if summary['bag'] else ''))
     return 0
 

@@ -24,6 +24,7 @@ to.
 import json
 import math
 import time
+from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -123,6 +124,12 @@ def _closed_joints(text):
     return {str(k): float(v) for k, v in value.items()} if isinstance(value, dict) else None
 
 
+def closure_statuses(path):
+    """dict status -> how many candidates of a ``candidates.csv`` closed that way."""
+    from graspq_core.candidate_table import read_table
+    return dict(Counter(row.get('status', '') for row in read_table(path)))
+
+
 def candidates_from_table(path, hand):
     """Candidates (status ok) and their metrics from a ``candidates.csv``.
 
@@ -188,8 +195,12 @@ def select(entries, feasible, top, strategy, rng):
     return [ranked[int(rng.choice(s))] for s in strata if len(s)]
 
 
-def feasible_orientations(spec, entries, progress=True):
-    """dict candidate id -> orientation ids whose step-3 check passes with the true pose."""
+def feasible_orientations(spec, entries, progress=True, reasons=None):
+    """dict candidate id -> orientation ids whose step-3 check passes with the true pose.
+
+    ``reasons``, a Counter, receives the verdict of every (candidate, orientation) pair that
+    failed ('ik_failed', 'table_collision').
+    """
     from graspq_core.execution.feasibility import feasible
     from graspq_core.execution.protocol import lift_height
     worker.init(_settings(spec))
@@ -210,9 +221,12 @@ def feasible_orientations(spec, entries, progress=True):
         ok = []
         for o in wanted:
             grasp = world.resting_pose(o) @ cand.pose.matrix()
-            if feasible(world, kin, grasp, cand.preshape, clearance=clearance,
-                        closed=getattr(cand, 'closed_joints', None), lift=lift)[0] == 'ok':
+            reason = feasible(world, kin, grasp, cand.preshape, clearance=clearance,
+                              closed=getattr(cand, 'closed_joints', None), lift=lift)[0]
+            if reason == 'ok':
                 ok.append(o)
+            elif reasons is not None:
+                reasons[reason] += 1
         out[cand.id] = ok
     return out
 
@@ -237,13 +251,32 @@ def _variants(spec):
 
 
 def _candidate_entries(spec, hand):
-    if spec.candidates_path:
-        return candidates_from_table(spec.candidates_path, hand)
-    from graspq_core.candidate_table import generate_table
-    out = spec.table_dir
-    summary = generate_table(dict(spec.object_spec), spec.hand, out, max_candidates=spec.generate,
-                             seed=spec.seed, jobs=spec.jobs)
-    return candidates_from_table(summary['path'], hand)
+    """(entries, closure status counts) of the campaign's candidate table."""
+    path = spec.candidates_path
+    if not path:
+        from graspq_core.candidate_table import generate_table
+        path = generate_table(dict(spec.object_spec), spec.hand, spec.table_dir,
+                              max_candidates=spec.generate, seed=spec.seed,
+                              jobs=spec.jobs)['path']
+    return candidates_from_table(path, hand), closure_statuses(path)
+
+
+def drop_summary(statuses, unfeasible, feasible, n_chosen):
+    """Why candidates were not executed: dict reason -> count.
+
+    Candidates: 'in_collision' and 'no_contact' (the static closure), 'infeasible' (no
+    orientation passes step 3), 'not_selected' (feasible, not picked). Candidate-orientation
+    pairs: 'ik_failed', 'table_collision' (step 3 with the true pose).
+    """
+    out = {k: int(v) for k, v in statuses.items() if k != 'ok' and v}
+    out.update({k: int(v) for k, v in unfeasible.items() if v})
+    infeasible = sum(1 for v in feasible.values() if not v)
+    if infeasible:
+        out['infeasible'] = infeasible
+    not_selected = sum(1 for v in feasible.values() if v) - n_chosen
+    if not_selected > 0:
+        out['not_selected'] = not_selected
+    return out
 
 
 def cluster_tasks(spec, chosen, feasible, done=()):
@@ -274,8 +307,9 @@ def run_campaign(spec, progress=True):
     spec.validate()
     start = time.perf_counter()
     hand = load_hand(spec.hand)
-    entries = _candidate_entries(spec, hand)
-    feasible = feasible_orientations(spec, entries, progress)
+    entries, statuses = _candidate_entries(spec, hand)
+    unfeasible = Counter()
+    feasible = feasible_orientations(spec, entries, progress, unfeasible)
     chosen = select(entries, feasible, int(spec.top), spec.selection,
                     np.random.default_rng(spec.seed))
     table = spec.table_dir / 'tries.csv'
@@ -300,7 +334,9 @@ def run_campaign(spec, progress=True):
     return {'object': spec.object_spec.get('name'), 'hand': spec.hand, 'selection': spec.selection,
             'candidates': len(chosen),
             'candidates_feasible': sum(1 for v in feasible.values() if v),
-            'candidates_total': len(entries), 'clusters': len(tasks),
+            'candidates_total': sum(statuses.values()), 'candidates_closed': len(entries),
+            'dropped': drop_summary(statuses, unfeasible, feasible, len(chosen)),
+            'clusters': len(tasks),
             'clusters_skipped': len(done), 'tries': tries, 'scores': dict(log.counts),
             'not_valid_share': log.counts['UNKNOWN'] / tries if tries else 0.0,
             'cluster_labels': count_labels(clusters_seen.values()),

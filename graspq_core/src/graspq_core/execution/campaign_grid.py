@@ -47,7 +47,8 @@ def run_campaigns(objects, hands, out, per_object=8, orientations=2, variants=('
                 rule=rule or StopRule(), seed=seed, bag=os.path.join(run_dir, 'bag'),
                 out_dir=run_dir, jobs=jobs, record_stream=record_stream), progress=progress)
             runs.append({'object': object_id, 'hand': hand, **{
-                k: summary[k] for k in ('tries', 'scores', 'cluster_labels', 'elapsed_s')}})
+                k: summary[k] for k in ('tries', 'scores', 'cluster_labels', 'dropped',
+                                        'elapsed_s')}})
             if os.path.isfile(summary['table']):
                 rows.extend(read_tries_csv(summary['table']))
     table = os.path.join(out, 'tries.csv')
