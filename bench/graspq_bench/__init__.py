@@ -17,4 +17,5 @@ BENCHES = {
     'analysis': 'analysis',
     'hands': 'hands',
     'rank': 'rank',
+    'fidelity': 'fidelity',
 }
