@@ -71,6 +71,9 @@ def test_selection_strategies():
     random = select(entries, feasible, 4, 'random', rng)
     assert len({e[0].id for e in random}) == 4 and 'c9' not in {e[0].id for e in random}
     assert select(entries, {}, 3, 'best', rng) == []
+    predicted = {f'c{i}': (i * 7) % 10 / 10 for i in range(10)}   # c3 0.1, c7 0.9, ...
+    chosen = select(entries, feasible, 3, 'predicted', rng, predicted)
+    assert [e[0].id for e in chosen] == ['c7', 'c4', 'c1']
 
 
 def test_cli_execute_json_and_bad_input(table, tmp_path, capsys):

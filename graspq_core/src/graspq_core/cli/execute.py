@@ -29,7 +29,8 @@ def _execute(args):
         raise InputError('--set takes a JSON object, e.g. {"friction": {"hand_object": 0.8}}')
     campaign = CampaignSpec(object_spec=spec, hand=args.hand, top=args.top or 5,
                             candidates_path=args.candidates, generate=args.generate,
-                            selection=args.select, orientations=args.orientations,
+                            selection=args.select, model=args.model,
+                            orientations=args.orientations,
                             orientation_ids=ids,
                             variants=variants, rule=StopRule.parse(args.tries), seed=args.seed,
                             bag=args.bag, out_dir=args.out, jobs=args.jobs,
@@ -70,8 +71,10 @@ def register(subparsers):
                    help='a candidates.csv (graspq generate) to pick from, instead of generating')
     p.add_argument('--generate', type=int, default=200,
                    help='candidates to generate when no table is given (default 200)')
-    p.add_argument('--select', choices=('random', 'best', 'stratified'), default='best',
-                   help='how candidates are picked (default best)')
+    p.add_argument('--select', choices=('random', 'best', 'stratified', 'predicted'),
+                   default='best', help='how candidates are picked (default best; predicted: '
+                                        'by the ranking model, as graspq rank orders them)')
+    p.add_argument('--model', help='model directory for --select predicted (default: shipped)')
     p.add_argument('--orientations', type=int, default=1,
                    help='most probable stable poses (gravity vectors) to try (default 1)')
     p.add_argument('--orientation-ids', metavar='I,J',

@@ -10,6 +10,10 @@ orientations) by a selection strategy over feasible candidates:
 ``stratified``
     the feasible candidates sorted by quality and cut into ``top`` equal strata, one drawn at
     random from each, so that good, fair and bad grasps are all tried.
+``predicted``
+    highest predicted success first: the ranking model (``model``, default the shipped one) on the
+    candidate's static-closure metrics and its context (mass, volume, gravity of its first
+    feasible resting pose), what ``graspq rank`` orders by.
 
 A candidate is feasible under an orientation when step 3 of the protocol passes with the true
 object pose (no noise) and the robot at least ``protocol.select_clearance`` from the table (so
@@ -41,7 +45,7 @@ from graspq_core.execution.try_log import TryLog, done_clusters, label_groups
 from graspq_core.labels import count_labels
 from graspq_core.types import Pose
 
-SELECTIONS = ('best', 'random', 'stratified')
+SELECTIONS = ('best', 'random', 'stratified', 'predicted')
 
 
 @dataclass
@@ -53,7 +57,8 @@ class CampaignSpec:
     top : int, candidates to select
     candidates_path : str or None, a ``candidates.csv``; None generates ``generate`` candidates
     generate : int, candidates to generate when no table is given
-    selection : 'best' | 'random' | 'stratified'
+    selection : 'best' | 'random' | 'stratified' | 'predicted'
+    model : str or None, model directory for ``predicted`` (None: the shipped model)
     orientations : int, the most probable stable poses to try
     orientation_ids : sequence of int or None, exactly these stable poses instead
     variants : tuple of str ('light', 'heavy'); ignored for a mass/density given object
@@ -72,6 +77,7 @@ class CampaignSpec:
     candidates_path: str = None
     generate: int = 200
     selection: str = 'best'
+    model: str = None
     orientations: int = 1
     orientation_ids: tuple = None
     variants: tuple = ('light',)
@@ -168,14 +174,26 @@ def quality(normalized):
     return float(values.mean()) if len(values) else math.nan
 
 
-def select(entries, feasible, top, strategy, rng):
+def predicted_success(entries, contexts, model=None):
+    """(n,) float: the ranking model's success probability of each entry (Candidate, metrics,
+    normalized) with its context (dict of mass, volume, gravity features)."""
+    from graspq_core.learning import load_default_predictor, load_model
+    from graspq_core.ranking import GraspPipeline
+    predictor = load_model(model) if model else load_default_predictor()
+    rows = [{**metrics, 'force_closure': metrics.get('QC1', 0.0) > 0, **context}
+            for (_, metrics, _), context in zip(entries, contexts)]
+    return np.array([p['success_probability'] for p in GraspPipeline.predict(predictor, rows)])
+
+
+def select(entries, feasible, top, strategy, rng, scores=None):
     """Pick ``top`` feasible candidates.
 
     Parameters
     ----------
     entries : list of (Candidate, metrics, normalized)
     feasible : dict candidate id -> list of feasible orientation ids
-    top : int; strategy : 'best' | 'random' | 'stratified'; rng : numpy Generator
+    top : int; strategy : one of :data:`SELECTIONS`; rng : numpy Generator
+    scores : dict candidate id -> float or None, the predicted success for 'predicted'
 
     Returns
     -------
@@ -184,6 +202,9 @@ def select(entries, feasible, top, strategy, rng):
     pool = [e for e in entries if feasible.get(e[0].id)]
     if not pool:
         return []
+    if strategy == 'predicted':
+        order = np.argsort([-scores[e[0].id] for e in pool], kind='stable')
+        return [pool[i] for i in order[:top]]
     scores = np.array([quality(e[2]) for e in pool])
     scores = np.where(np.isfinite(scores), scores, -np.inf)
     ranked = [pool[i] for i in np.argsort(-scores, kind='stable')]
@@ -261,6 +282,19 @@ def _candidate_entries(spec, hand):
     return candidates_from_table(path, hand), closure_statuses(path)
 
 
+def _predicted_scores(spec, entries, feasible):
+    """dict candidate id -> predicted success at its first feasible resting pose."""
+    from graspq_core.ranking import ranking_context
+    pool = [e for e in entries if feasible.get(e[0].id)]
+    if not pool:
+        return {}
+    world, _ = worker.get_world(spec.variants[0])
+    contexts = [ranking_context(world.obj, Pose.from_matrix(
+        world.resting_pose(feasible[c.id][0]), 'world')) for c, _, _ in pool]
+    p = predicted_success(pool, contexts, spec.model)
+    return {c.id: float(v) for (c, _, _), v in zip(pool, p)}
+
+
 def drop_summary(statuses, unfeasible, feasible, n_chosen):
     """Why candidates were not executed: dict reason -> count.
 
@@ -310,8 +344,11 @@ def run_campaign(spec, progress=True):
     entries, statuses = _candidate_entries(spec, hand)
     unfeasible = Counter()
     feasible = feasible_orientations(spec, entries, progress, unfeasible)
+    scores = None
+    if spec.selection == 'predicted':
+        scores = _predicted_scores(spec, entries, feasible)
     chosen = select(entries, feasible, int(spec.top), spec.selection,
-                    np.random.default_rng(spec.seed))
+                    np.random.default_rng(spec.seed), scores)
     table = spec.table_dir / 'tries.csv'
     done = done_clusters(table)
     tasks = cluster_tasks(spec, chosen, feasible, done)
