@@ -15,6 +15,7 @@ from scipy.spatial.transform import Rotation
 
 from graspq_core.closure.contacts import in_collision, read_contacts, signed_distance
 from graspq_core.closure.drive import close_hand
+from graspq_core.closure.projection import on_original_surface
 from graspq_core.closure.scene import get_scene
 from graspq_core.closure.settings import ClosureResult
 from graspq_core.errors import InputError
@@ -23,8 +24,12 @@ from graspq_core.metrics.adapters import evaluate_contacts
 from graspq_core.types import Grasp, Pose
 
 def _palm_inside(obj, hand, position, quat):
-    # pybullet's concave meshes are hollow shells: a hand wholly inside touches nothing
+    # pybullet's concave meshes are hollow shells: a hand wholly inside touches nothing. The
+    # bounded static mesh answers when it is closed (its cost does not grow with the mesh's).
     mesh = getattr(obj, 'mesh', None)
+    geometry = getattr(obj, 'collision', None)
+    if geometry is not None and not geometry.exact and geometry.static_mesh.is_watertight:
+        mesh = geometry.static_mesh
     if mesh is None or not mesh.is_watertight:
         return False
     palm = position + hand.palm_offset * Rotation.from_quat(quat).as_matrix()[:, 2]
@@ -123,6 +128,7 @@ def close_candidate(obj, hand, candidate, client=None, settings=None, metrics=Tr
     steps, info = close_hand(hb, q0, settings)
     contacts = read_contacts(hb.client, hb.body, body, hb.link_names, hand.link_chains,
                              settings.contact_tol, settings.merge_radius)
+    contacts = on_original_surface(obj, contacts, settings.contact_tol)
     q = hb.positions()
     # a solver blow-up shows as joints pushed past their limits or absurd contact forces
     info['unstable'] = bool(np.any(q < hb.lower - 0.05) or np.any(q > hb.upper + 0.05)

@@ -64,7 +64,9 @@ class Scene:
         return self.hands[hand.name]
 
     def object(self, obj):
-        path = str(obj.collision_path)
+        # the bounded static mesh of objects.collision (the mesh itself when small); objects
+        # without one (duck-typed) give their full mesh
+        path = str(getattr(obj, 'static_collision_path', None) or obj.collision_path)
         if path not in self.objects:
             if not os.path.isfile(path):
                 raise InputError(f'object collision mesh {path} does not exist')

@@ -39,6 +39,7 @@ import pybullet as pb
 import pybullet_data
 
 from graspq_core.closure.contacts import read_contacts
+from graspq_core.closure.projection import on_original_surface
 from graspq_core.errors import InputError
 from graspq_core.execution.config import load_config
 from graspq_core.execution.mount import (ARM_JOINTS, FLANGE_LINK, arm_urdf_path, combined_urdf,
@@ -250,7 +251,9 @@ class World:
         shape = pb.createCollisionShape(pb.GEOM_MESH, fileName=str(path), physicsClientId=c)
         if shape < 0:
             raise InputError(f'pybullet cannot load the object mesh {path}')
-        visual = pb.createVisualShape(pb.GEOM_MESH, fileName=str(obj.collision_path),
+        # the bounded static mesh: a scan's full mesh would cost seconds to load for a picture
+        shown = getattr(obj, 'static_collision_path', None) or obj.collision_path
+        visual = pb.createVisualShape(pb.GEOM_MESH, fileName=str(shown),
                                       rgbaColor=[0.85, 0.7, 0.35, 1.0], physicsClientId=c)
         moments, axes = obj.principal_inertia
         self.com_offset = pose_matrix(obj.center_of_mass, axes)
@@ -422,11 +425,14 @@ class World:
 
         Returns
         -------
-        list of types.Contact (normals into the object)
+        list of types.Contact (normals into the object), on the object's original mesh
+        (read on its convex parts, then projected: :func:`graspq_core.closure.projection.
+        on_original_surface`)
         """
-        return read_contacts(self.client, self.hand_body, self.object_body, self.mhand.link_names,
-                             self.hand.link_chains, contact_distance, merge_radius,
-                             world_from_object)
+        contacts = read_contacts(self.client, self.hand_body, self.object_body,
+                                 self.mhand.link_names, self.hand.link_chains, contact_distance,
+                                 merge_radius, world_from_object)
+        return on_original_surface(self.obj, contacts, contact_distance, parts=True)
 
     def close(self):
         """Disconnect the client if this world made it."""

@@ -52,6 +52,8 @@ class ObjectModel:
     source : str, where the mesh came from
     description : str
     repairs : list of str, repairs applied when loading
+    collision_settings : objects.collision.CollisionSettings or None (the defaults), how
+        :attr:`collision` simplifies the mesh; set it before the first use
     """
 
     id: str
@@ -68,6 +70,7 @@ class ObjectModel:
     source: str = ''
     description: str = ''
     repairs: list = field(default_factory=list)
+    collision_settings: object = None
 
     @property
     def extents(self):
@@ -99,9 +102,24 @@ class ObjectModel:
     def convex_parts_path(self):
         """str, a cached OBJ file with one group per convex part, for dynamic (free) bodies.
 
-        The first call on a concave single-body mesh runs V-HACD (seconds); later calls, in any
-        process, reuse the cached file."""
-        return cache.convex_parts_file(self.mesh)
+        The parts of :attr:`collision` (the decomposition of a detailed mesh's simplified
+        static mesh). The first call on a concave single-body mesh runs V-HACD (seconds); later
+        calls, in any process, reuse the cached file."""
+        return self.collision.parts_path or cache.convex_parts_file(self.mesh)
+
+    @cached_property
+    def collision(self):
+        """:class:`~graspq_core.objects.collision.CollisionGeometry`: the bounded collision
+        geometry of the mesh (the static closure's mesh, the executor's convex parts), built on
+        first use and cached on disk by mesh hash and settings."""
+        from graspq_core.objects.collision import collision_geometry
+        return collision_geometry(self.mesh, self.collision_settings)
+
+    @property
+    def static_collision_path(self):
+        """str, the OBJ the static closure loads (``GEOM_FORCE_CONCAVE_TRIMESH``): the mesh
+        itself up to :attr:`CollisionSettings.max_faces` faces, else its decimation."""
+        return self.collision.static_path
 
     def stable_poses(self, k=None, min_angle=0.0):
         """Resting poses on a horizontal table, most probable first.
