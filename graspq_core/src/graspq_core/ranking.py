@@ -33,8 +33,12 @@ class RankedGrasp:
 class GraspPipeline:
     """Cached objects, hands and per-thread pybullet clients for the pipeline's stages."""
 
-    def __init__(self, candidate_params=None):
+    def __init__(self, candidate_params=None, tables=True, jobs=None):
         self.candidate_params = candidate_params
+        #: rank from grasp tables (graspq_core.grasp_tables): closures computed once per object,
+        #: hand and generator settings, kept on disk; missing ones closed on ``jobs`` cores
+        self.tables = tables
+        self.jobs = jobs
         self._objects = {}
         self._hands = {}
         self._lock = threading.Lock()
@@ -98,7 +102,10 @@ class GraspPipeline:
         params = self.candidate_params or CandidateParams()
         if max_candidates:
             params = CandidateParams(**{**params.__dict__, 'max_candidates': int(max_candidates)})
-        candidates = generate_candidates(obj, model, params, seed=int(seed))
+        if self.tables:   # the same candidates, generated once with the table
+            candidates = list(self.table(object_id, hand, max_candidates, seed).candidates)
+        else:
+            candidates = generate_candidates(obj, model, params, seed=int(seed))
         if object_pose is None:
             return candidates, 0
         keep = self.clear_of_support(obj, model, candidates, object_pose, clearance)
@@ -119,15 +126,42 @@ class GraspPipeline:
         vertices = np.asarray(obj.mesh.vertices, float)
         support = float((vertices @ world[:3, :3].T + world[:3, 3])[:, 2].min()) + clearance
         links = range(-1, pb.getNumJoints(body.body, physicsClientId=client))
+        # every candidate's world pose at once (Pose.compose, batched: scipy per pose dominated)
+        from scipy.spatial.transform import Rotation
+        rotations = Rotation.from_quat([c.pose.quaternion for c in candidates]).as_matrix() \
+            if candidates else np.zeros((0, 3, 3))
+        positions = np.array([c.pose.position for c in candidates]).reshape(-1, 3) \
+            @ world[:3, :3].T + world[:3, 3]
+        quaternions = Rotation.from_matrix(world[:3, :3] @ rotations).as_quat() \
+            if candidates else np.zeros((0, 4))
         keep = []
-        for c in candidates:
-            pose = object_pose.compose(c.pose)
-            body.place(pose.position, pose.quaternion)
+        for c, position, quaternion in zip(candidates, positions, quaternions):
+            body.place(position, quaternion)
             body.reset({**hand.preshapes[0], **(c.preshape or {})})
             lowest = min(pb.getAABB(body.body, link, physicsClientId=client)[0][2]
                          for link in links)
             keep.append(lowest >= support)
         return keep  # the scene restores its parked state before the next closing
+
+    def table(self, object_id, hand, max_candidates=0, seed=0):
+        """The :class:`~graspq_core.grasp_tables.GraspTable` of an object, hand and candidate
+        settings (memory, disk, or new)."""
+        from graspq_core.grasp_tables import table_for
+        return table_for(self.object(object_id), self.hand(hand), max_candidates, seed,
+                         self.candidate_params)
+
+    def closures(self, object_id, hand, candidates, max_candidates=0, seed=0):
+        """Closures of the table's ``candidates``: stored ones reused, missing ones closed on
+        all cores and stored (:func:`graspq_core.grasp_tables.closures`); without tables,
+        :meth:`evaluate`. Returns list[closure.ClosureResult] (copies)."""
+        from dataclasses import replace
+        from graspq_core.grasp_tables import closures
+        if not self.tables:
+            return self.evaluate(object_id, candidates)
+        table = self.table(object_id, hand, max_candidates, seed)
+        found = closures(table, self.object(object_id), self.hand(hand), candidates, self.jobs,
+                         self._client())
+        return [replace(r, info=dict(r.info)) for r in found]
 
     def evaluate(self, object_id, candidates, friction=0.0):
         """Close each candidate's hand on the fixed object. Returns list[closure.ClosureResult]."""
@@ -220,12 +254,29 @@ class GraspPipeline:
         candidates, below = self.generate_counted(object_id, hand, max_candidates, seed,
                                                   object_pose)
         dropped = Counter({'below_support': below} if below else {})
-        closures = self.evaluate(object_id, candidates)
+        closures = self.closures(object_id, hand, candidates, max_candidates, seed)
         usable = []
         for c, r in zip(candidates, closures):
             if r.status != 'ok' or r.metrics is None:
                 dropped[r.status if r.status != 'ok' else 'no_metrics'] += 1
                 continue
+            usable.append((c, r))
+        obj = self.object(object_id)
+        context = ranking_context(obj, object_pose, object_mass)
+        rows = [{**r.metrics.raw, 'force_closure': r.metrics.force_closure, **context}
+                for _, r in usable]
+        predictions = self.predict(predictor, rows)
+        order = sorted(range(len(usable)), key=lambda i: -predictions[i]['success_probability'])
+        # the arm's checks cost more than the rest of a table lookup: they run in predicted order
+        # (predictions do not depend on them) until max_grasps reachable grasps are found
+        ranked, unreachable = [], 0
+        for i in order:
+            if predictions[i]['success_probability'] < min_success_probability:
+                dropped['below_min_success'] += 1
+                continue
+            if len(ranked) >= max_grasps:
+                break
+            c, r = usable[i]
             reach = None
             if object_pose is not None and reachable_only:
                 c.closed_joints = dict(zip(r.grasp.joint_names,
@@ -233,24 +284,11 @@ class GraspPipeline:
                 reach = self.reachability(object_id, hand).check(c, object_pose.matrix())
                 if reach.reason != 'ok':
                     dropped[reach.reason] += 1
+                    unreachable += 1
                     continue
-            usable.append((c, r, reach))
-        obj = self.object(object_id)
-        context = ranking_context(obj, object_pose, object_mass)
-        rows = [{**r.metrics.raw, 'force_closure': r.metrics.force_closure, **context}
-                for _, r, _ in usable]
-        predictions = self.predict(predictor, rows)
-        order = sorted(range(len(usable)), key=lambda i: -predictions[i]['success_probability'])
-        ranked = []
-        for i in order:
-            if predictions[i]['success_probability'] < min_success_probability:
-                dropped['below_min_success'] += 1
-                continue
-            if len(ranked) >= max_grasps:
-                break
-            c, r, reach = usable[i]
             ranked.append(RankedGrasp(len(ranked) + 1, c, r, predictions[i], reach))
-        return Ranking(ranked, len(candidates), len(usable), dict(dropped), context)
+        return Ranking(ranked, len(candidates), len(usable) - unreachable, dict(dropped),
+                       context)
 
 
 def ranking_context(obj, object_pose=None, object_mass=None):
@@ -272,7 +310,8 @@ class Ranking:
 
     ranked : list of RankedGrasp, best first
     n_candidates : int, generated (after the support filter)
-    n_evaluated : int, closed with metrics (and reachable, when checked)
+    n_evaluated : int, closed with metrics, less those found unreachable (the arm's checks run
+        in predicted order until ``max_grasps`` are ranked; lower ones are not checked)
     dropped : dict reason -> count: 'below_support', 'in_collision', 'no_contact', 'error',
         'no_metrics', 'ik_failed', 'table_collision', 'below_min_success'
     context : dict, the context features given to the model

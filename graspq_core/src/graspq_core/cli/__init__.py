@@ -25,6 +25,7 @@ COMMAND_MODULES = (
     'graspq_core.cli.campaign',
     'graspq_core.cli.relabel',
     'graspq_core.cli.rank',
+    'graspq_core.cli.tables',
     'graspq_core.cli.up',
 )
 

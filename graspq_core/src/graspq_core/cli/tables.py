@@ -1,0 +1,63 @@
+"""``graspq tables build``: precompute the grasp tables of objects and hands on all cores."""
+
+import json
+import time
+
+from graspq_core.errors import InputError
+
+
+def _build(args):
+    from graspq_core import grasp_tables
+    from graspq_core.hands import load_hand
+    from graspq_core.ranking import GraspPipeline
+    if args.candidates < 1:
+        raise InputError(f'--candidates must be at least 1, got {args.candidates}')
+    if args.jobs is not None and args.jobs < 1:
+        raise InputError(f'--jobs must be at least 1, got {args.jobs}')
+    pipeline = GraspPipeline()
+    rows = []
+    for object_id in args.object:
+        obj = pipeline.object(object_id) if not args.mass else None
+        if obj is None:
+            from graspq_core.objects import load_object
+            obj = load_object(object_id, mass=args.mass)
+        for hand_name in args.hand:
+            hand = load_hand(hand_name)
+            start = time.perf_counter()
+            row = grasp_tables.build(obj, hand, _params(args), args.seed, args.jobs)
+            row['seconds'] = round(time.perf_counter() - start, 3)
+            rows.append(row)
+            if not args.json:
+                print(f'{row["object"]} x {row["hand"]}: {row["candidates"]} candidates, '
+                      f'{row["closed"]} closed now, {row["statuses"]}, {row["seconds"]:.1f} s '
+                      f'-> {row["path"]}')
+    grasp_tables.shutdown()
+    if args.json:
+        print(json.dumps({'tables': rows}))
+    return 0
+
+
+def _params(args):
+    from graspq_core.candidates import CandidateParams
+    return CandidateParams(max_candidates=args.candidates).validate()
+
+
+def register(subparsers):
+    p = subparsers.add_parser('tables', help='grasp tables: closures computed once per object, '
+                                             'hand and generator settings')
+    sub = p.add_subparsers(dest='tables_command', metavar='ACTION')
+    b = sub.add_parser('build', help='close every candidate of the tables on all cores',
+                       description='Generate the candidates of each object x hand and close '
+                                   'them all (all cores), so that later RankGrasps calls with '
+                                   'the same --candidates and --seed only filter and predict.')
+    b.add_argument('--object', action='append', required=True,
+                   help='built-in object id or mesh path (repeatable)')
+    b.add_argument('--hand', action='append', required=True, help='hand name (repeatable)')
+    b.add_argument('--mass', type=float, default=None, help='object mass, kg (user meshes)')
+    b.add_argument('--candidates', type=int, default=200,
+                   help='candidates per table (RankGrasps max_candidates; default 200)')
+    b.add_argument('--seed', type=int, default=0)
+    b.add_argument('--jobs', type=int, default=None, help='worker processes (default: all cores)')
+    b.add_argument('--json', action='store_true')
+    b.set_defaults(func=_build)
+    p.set_defaults(func=lambda args: p.print_help() or 2)

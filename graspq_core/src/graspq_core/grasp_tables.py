@@ -1,0 +1,384 @@
+"""Grasp tables: the closures of an object and a hand, computed once and kept on disk.
+
+Closures are in the object frame and do not depend on where the object stands, so the ranking
+does not close a candidate twice: a table holds, for one (object mesh, hand, generator settings),
+the generated candidates and the closure (grasp and metrics) of every candidate closed so far. A
+RankGrasps call takes its candidates from the table, closes only those it needs that the table
+lacks (on all cores, :func:`close_many`), adds them, and filters (support, reachability) and
+predicts as before. ``graspq tables build`` closes every candidate ahead of time.
+
+Key (:func:`table_key`): the mesh hash and object id (candidate ids carry the id), the collision
+settings, a digest of the hand's files (hand.yaml, hand.urdf), the candidate parameters and seed,
+the closure settings, and a digest of the source of the code that makes a closure (closure/,
+hands/, metrics/, candidates.py, objects/collision.py); a change in any of them gives another
+key, so a stale table is never read. Tables live in ``cache_dir()/tables/<key>.npz`` (numpy
+arrays only, no pickle), written atomically; the last few are also kept in memory.
+docs/objects-and-candidates.md, "Grasp tables".
+"""
+
+import hashlib
+import json
+import os
+import tempfile
+import threading
+from dataclasses import asdict
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from graspq_core.caching import BoundedCache
+from graspq_core.constants import METRIC_NAMES
+from graspq_core.engine import LocalEngine, default_jobs
+from graspq_core.errors import InputError
+
+#: Bump when the file layout changes.
+FORMAT = 1
+#: Fewer missing candidates than this are closed in the calling process (a pool costs ~1 s).
+PARALLEL_MIN = 24
+#: Candidates per pool task.
+CHUNK = 8
+_CODE = ('closure', 'hands', 'metrics', 'candidates.py', 'objects/collision.py')
+_TABLES = BoundedCache(16)          # key -> GraspTable
+_ENGINES = BoundedCache(2, on_evict=lambda engine: engine.close())
+_LOCK = threading.Lock()
+
+
+def tables_dir():
+    """``cache_dir()/tables`` (created if missing)."""
+    from graspq_core.objects.cache import cache_dir
+    path = cache_dir() / 'tables'
+    path.mkdir(exist_ok=True)
+    return path
+
+
+@lru_cache(maxsize=1)
+def code_digest():
+    """A digest of the source files a closure depends on (computed once per process)."""
+    root = Path(__file__).parent
+    digest = hashlib.sha1()
+    for item in _CODE:
+        path = root / item
+        files = sorted(path.rglob('*.py')) if path.is_dir() else [path]
+        for f in files:
+            digest.update(str(f.relative_to(root)).encode())
+            digest.update(f.read_bytes())
+    return digest.hexdigest()[:12]
+
+
+def hand_digest(hand):
+    """A digest of a hand's description files (hand.yaml and hand.urdf of its folder)."""
+    folder = Path(hand.urdf_path).parent
+    digest = hashlib.sha1(hand.name.encode())
+    for name in ('hand.yaml', 'hand.urdf'):
+        path = folder / name
+        if path.exists():
+            digest.update(path.read_bytes())
+    return digest.hexdigest()[:12]
+
+
+def table_key(obj, hand, params, seed):
+    """The key of the table of an object, a hand and candidate settings.
+
+    Parameters
+    ----------
+    obj : ObjectModel; hand : HandModel; params : CandidateParams; seed : int
+
+    Returns
+    -------
+    str, 16 hex digits
+    """
+    from graspq_core.closure import default_settings
+    from graspq_core.objects.cache import mesh_key
+    from graspq_core.objects.collision import DEFAULT_SETTINGS
+    collision = obj.collision_settings or DEFAULT_SETTINGS
+    text = json.dumps({
+        'format': FORMAT, 'mesh': mesh_key(obj.mesh), 'object_id': obj.id,
+        'collision': collision.key(), 'hand': hand_digest(hand),
+        'params': {k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(params).items()},
+        'seed': int(seed), 'closure': asdict(default_settings()), 'code': code_digest()},
+        sort_keys=True, default=float)
+    return hashlib.sha1(text.encode()).hexdigest()[:16]
+
+
+class GraspTable:
+    """The candidates of one (object, hand, settings) and the closures made of them so far.
+
+    Attributes
+    ----------
+    key : str
+    candidates : list of candidates.Candidate, as generated
+    results : dict candidate id -> closure.ClosureResult
+    """
+
+    def __init__(self, key, candidates, results=None):
+        self.key = key
+        self.candidates = candidates
+        self.results = dict(results or {})
+        self.lock = threading.Lock()
+
+    @property
+    def path(self):
+        return tables_dir() / f'{self.key}.npz'
+
+    def missing(self, candidates):
+        """The candidates (of ``candidates``) not closed yet."""
+        return [c for c in candidates if c.id not in self.results]
+
+    def save(self):
+        """Write the table (atomically) to :attr:`path`."""
+        arrays = _pack(self.candidates, self.results)
+        fd, tmp = tempfile.mkstemp(dir=tables_dir(), prefix=self.key, suffix='.tmp.npz')
+        os.close(fd)
+        np.savez(tmp, **arrays)
+        os.replace(tmp, self.path)
+
+
+def load_table(obj, hand, params, seed):
+    """The table of an object, hand and candidate settings: from memory, from disk, or new
+    (candidates generated, nothing closed).
+
+    Returns
+    -------
+    GraspTable
+    """
+    from graspq_core.candidates import generate_candidates
+    key = table_key(obj, hand, params, seed)
+    with _LOCK:
+        if key in _TABLES:
+            return _TABLES.get(key, None)
+
+    def make():
+        path = tables_dir() / f'{key}.npz'
+        if path.exists():
+            try:
+                return GraspTable(key, *_unpack(np.load(path, allow_pickle=False), obj, hand))
+            except (OSError, ValueError, KeyError):
+                pass  # a damaged file is rebuilt
+        return GraspTable(key, generate_candidates(obj, hand, params, seed=seed))
+
+    table = make()
+    with _LOCK:
+        return _TABLES.get(key, lambda: table)
+
+
+def forget_tables():
+    """Drop the tables kept in memory (the files stay)."""
+    with _LOCK:
+        _TABLES.clear()
+
+
+# --- closing on all cores ----------------------------------------------------------------------
+_WORKER = {}
+
+
+def _init_worker(obj, hand_ref):
+    from graspq_core.hands import load_hand
+    _WORKER['object'] = obj
+    _WORKER['hand'] = load_hand(hand_ref)
+
+
+def _close_chunk(candidates):
+    from graspq_core.closure import close_candidate
+    return [close_candidate(_WORKER['object'], _WORKER['hand'], c) for c in candidates]
+
+
+def close_many(obj, hand, candidates, jobs=None, client=None):
+    """Close candidates on ``jobs`` worker processes (default all cores).
+
+    A batch smaller than :data:`PARALLEL_MIN`, or one job, runs in this process (on ``client``).
+    The workers of the last two (object, hand, jobs) stay up for the next call.
+
+    Returns
+    -------
+    list of closure.ClosureResult, in candidate order
+    """
+    from graspq_core.closure import close_candidate
+    from graspq_core.objects.cache import mesh_key
+    jobs = default_jobs(jobs)
+    if jobs == 1 or len(candidates) < PARALLEL_MIN:
+        return [close_candidate(obj, hand, c, client=client) for c in candidates]
+    obj.collision  # build (or read) the collision geometry once, before the workers need it
+    key = (mesh_key(obj.mesh), obj.id, hand_digest(hand), str(hand.urdf_path.parent), jobs)
+    with _LOCK:
+        engine = _ENGINES.get(key, lambda: LocalEngine(jobs, _init_worker,
+                                                        (obj, str(hand.urdf_path.parent))))
+    chunks = [candidates[i:i + CHUNK] for i in range(0, len(candidates), CHUNK)]
+    out = []
+    for results in engine.map(_close_chunk, chunks):
+        out.extend(results)
+    return out
+
+
+def shutdown():
+    """Stop the closing workers."""
+    with _LOCK:
+        _ENGINES.clear()
+
+
+def closures(table, obj, hand, candidates, jobs=None, client=None, save=True):
+    """The closures of ``candidates`` from ``table``, closing (and adding) the missing ones.
+
+    Returns
+    -------
+    list of closure.ClosureResult (the table's own objects: copy before changing them)
+    """
+    with table.lock:
+        todo = table.missing(candidates)
+        if todo:
+            for c, r in zip(todo, close_many(obj, hand, todo, jobs, client)):
+                table.results[c.id] = r
+            if save:
+                table.save()
+        return [table.results[c.id] for c in candidates]
+
+
+def build(obj, hand, params, seed=0, jobs=None):
+    """Close every candidate of a table (``graspq tables build``).
+
+    Returns
+    -------
+    dict: key, path, candidates, closed (now), statuses (counts over the table)
+    """
+    table = load_table(obj, hand, params, seed)
+    todo = len(table.missing(table.candidates))
+    closures(table, obj, hand, table.candidates, jobs)
+    if not todo and not table.path.exists():
+        table.save()
+    statuses = {}
+    for r in table.results.values():
+        statuses[r.status] = statuses.get(r.status, 0) + 1
+    return {'object': obj.id, 'hand': hand.name, 'key': table.key, 'path': str(table.path),
+            'candidates': len(table.candidates), 'closed': todo, 'statuses': statuses}
+
+
+# --- file layout -------------------------------------------------------------------------------
+_INFO_ARRAYS = ('targets', 'forces', 'driving')
+
+
+def _json_info(info):
+    return json.dumps({k: (v.tolist() if isinstance(v, np.ndarray) else v)
+                       for k, v in (info or {}).items()}, default=float)
+
+
+def _pack(candidates, results):
+    """Arrays of a table: candidates (all) and their closures (where closed)."""
+    n = len(candidates)
+    a = {'format': np.array(FORMAT)}
+    a['ids'] = np.array([c.id for c in candidates], dtype=str)
+    a['object_id'] = np.array(candidates[0].object_id if candidates else '')
+    a['preshape_index'] = np.array([c.preshape_index for c in candidates], dtype=int)
+    a['pose'] = np.array([np.r_[c.pose.position, c.pose.quaternion] for c in candidates],
+                         dtype=float).reshape(n, 7)
+    for name in ('ray_origin', 'surface_point', 'surface_normal', 'direction'):
+        a[f'approach_{name}'] = np.array([c.approach[name] for c in candidates],
+                                         dtype=float).reshape(n, 3)
+    for name in ('alpha', 'standoff', 'roll'):
+        a[f'approach_{name}'] = np.array([c.approach[name] for c in candidates], dtype=float)
+    done = [(i, results[c.id]) for i, c in enumerate(candidates) if c.id in results]
+    a['closed'] = np.array([i for i, _ in done], dtype=int)
+    a['status'] = np.array([r.status for _, r in done], dtype=str).reshape(-1)
+    a['steps'] = np.array([r.steps for _, r in done], dtype=int)
+    a['info'] = np.array([_json_info(r.info) for _, r in done], dtype=str).reshape(-1)
+    grasps = [(k, r.grasp) for k, (_, r) in enumerate(done) if r.grasp is not None]
+    a['has_grasp'] = np.array([k for k, _ in grasps], dtype=int)
+    a['hand_pose'] = np.array([np.r_[g.hand_pose.position, g.hand_pose.quaternion]
+                               for _, g in grasps], dtype=float).reshape(-1, 7)
+    a['joint_names'] = np.array(grasps[0][1].joint_names if grasps else (), dtype=str)
+    a['joint_positions'] = np.array([g.joint_positions for _, g in grasps],
+                                    dtype=float).reshape(len(grasps), -1)
+    joints = [g.joints for _, g in grasps]
+    q = len(joints[0]) if joints else 0
+    a['jn_names'] = np.array([j.name for j in joints[0]] if q else (), dtype=str)
+    a['jn_types'] = np.array([j.type for j in joints[0]] if q else (), dtype=str)
+    for field in ('origin', 'axis'):
+        a[f'jn_{field}'] = np.array([[getattr(j, field) for j in js] for js in joints],
+                                    dtype=float).reshape(len(grasps), q, 3)
+    for field in ('position', 'lower', 'upper'):
+        a[f'jn_{field}'] = np.array([[getattr(j, field) for j in js] for js in joints],
+                                    dtype=float).reshape(len(grasps), q)
+    counts = [len(g.contacts) for _, g in grasps]
+    a['contact_offsets'] = np.r_[0, np.cumsum(counts)].astype(int)
+    contacts = [c for _, g in grasps for c in g.contacts]
+    a['contact_point'] = np.array([c.point for c in contacts], dtype=float).reshape(-1, 3)
+    a['contact_normal'] = np.array([c.normal for c in contacts], dtype=float).reshape(-1, 3)
+    a['contact_force'] = np.array([c.force for c in contacts], dtype=float)
+    a['contact_link'] = np.array([c.link for c in contacts], dtype=str).reshape(-1)
+    metrics = [(k, r.metrics) for k, (_, r) in enumerate(done) if r.metrics is not None]
+    a['has_metrics'] = np.array([k for k, _ in metrics], dtype=int)
+    m = len(METRIC_NAMES)
+    for field in ('values', 'normalized_values', 'grade_codes'):
+        a[f'm_{field}'] = np.array([getattr(x, field) for _, x in metrics]).reshape(-1, m)
+    for field in ('force_closure', 'polygon_area', 'hull_volume', 'n_contacts'):
+        a[f'm_{field}'] = np.array([getattr(x, field) for _, x in metrics], dtype=float)
+    a['m_error'] = np.array([x.error or '' for _, x in metrics], dtype=str).reshape(-1)
+    return a
+
+
+def _unpack(a, obj, hand):
+    """(candidates, results) of a table's arrays (the hand gives preshapes and link chains)."""
+    from graspq_core.candidates import Candidate
+    from graspq_core.closure import ClosureResult
+    from graspq_core.metrics.evaluate import MetricResult
+    from graspq_core.types import Contact, Grasp, Joint, Pose
+    if int(a['format']) != FORMAT:
+        raise ValueError('table format')
+    preshapes = list(hand.preshapes or [{}])
+    object_id = str(a['object_id'])
+    candidates = []
+    for i, cid in enumerate(a['ids'].tolist()):
+        p = int(a['preshape_index'][i])
+        approach = {name: a[f'approach_{name}'][i].copy()
+                    for name in ('ray_origin', 'surface_point', 'surface_normal', 'direction')}
+        approach.update({name: float(a[f'approach_{name}'][i])
+                         for name in ('alpha', 'standoff', 'roll')})
+        candidates.append(Candidate(
+            id=cid, object_id=object_id, hand=hand.name,
+            pose=Pose(a['pose'][i, :3].copy(), a['pose'][i, 3:].copy(), 'object'),
+            preshape=dict(preshapes[p]), preshape_index=p, approach=approach))
+    grasps = {}
+    names = tuple(a['joint_names'].tolist())
+    jn_names, jn_types = a['jn_names'].tolist(), a['jn_types'].tolist()
+    links = a['contact_link'].tolist()
+    chains = hand.link_chains
+    for g, k in enumerate(a['has_grasp'].tolist()):
+        lo, hi = int(a['contact_offsets'][g]), int(a['contact_offsets'][g + 1])
+        contacts = [Contact(point=a['contact_point'][j].copy(), normal=a['contact_normal'][j].copy(),
+                            link=links[j], joints=tuple(chains.get(links[j], ())),
+                            force=float(a['contact_force'][j])) for j in range(lo, hi)]
+        joints = [Joint(jn_names[q], jn_types[q], a['jn_origin'][g, q].copy(),
+                        a['jn_axis'][g, q].copy(), float(a['jn_position'][g, q]),
+                        float(a['jn_lower'][g, q]), float(a['jn_upper'][g, q]))
+                  for q in range(len(jn_names))]
+        grasps[k] = Grasp(contacts=contacts, joints=joints,
+                          hand_pose=Pose(a['hand_pose'][g, :3].copy(), a['hand_pose'][g, 3:].copy(),
+                                         'object'),
+                          joint_names=names, joint_positions=a['joint_positions'][g].copy())
+    metrics = {}
+    for g, k in enumerate(a['has_metrics'].tolist()):
+        metrics[k] = MetricResult(
+            a['m_values'][g].copy(), a['m_normalized_values'][g].copy(),
+            a['m_grade_codes'][g].astype(int), bool(a['m_force_closure'][g]),
+            float(a['m_polygon_area'][g]), float(a['m_hull_volume'][g]),
+            int(a['m_n_contacts'][g]), str(a['m_error'][g]) or None)
+    results = {}
+    statuses, steps, infos = a['status'].tolist(), a['steps'].tolist(), a['info'].tolist()
+    for k, i in enumerate(a['closed'].tolist()):
+        info = json.loads(infos[k])
+        for name in _INFO_ARRAYS:
+            if name in info:
+                info[name] = np.asarray(info[name])
+        results[candidates[i].id] = ClosureResult(statuses[k], grasps.get(k), metrics.get(k),
+                                                  int(steps[k]), info)
+    return candidates, results
+
+
+def table_for(obj, hand, max_candidates=None, seed=0, params=None):
+    """:func:`load_table` with the generator's defaults and a candidate cap (the ranking's)."""
+    from graspq_core.candidates import CandidateParams
+    params = params or CandidateParams()
+    if max_candidates:
+        params = CandidateParams(**{**params.__dict__, 'max_candidates': int(max_candidates)})
+    if params.max_candidates is None or int(params.max_candidates) < 1:
+        raise InputError('a grasp table needs a candidate cap of at least 1')
+    return load_table(obj, hand, params.validate(), int(seed))
