@@ -239,7 +239,9 @@ def collision_geometry(mesh, settings=None):
             'settings': asdict(settings), 'static_path': str(static),
             'parts_path': None if parts is None else str(parts),
             'seconds': round(time.perf_counter() - start, 3)}
-    cache._write_atomic(note, json.dumps(info, indent=1))
+    text = json.dumps(info, indent=1)
+    cache._write_atomic(note, text)
+    info = json.loads(text)      # the same value whether built now or read back
     return CollisionGeometry(str(static), info['parts_path'], info)
 
 
