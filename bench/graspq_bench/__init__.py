@@ -17,5 +17,6 @@ BENCHES = {
     'analysis': 'analysis',
     'hands': 'hands',
     'rank': 'rank',
+    'tables': 'tables',
     'fidelity': 'fidelity',
 }
