@@ -11,6 +11,7 @@ BENCHES = {
     'metrics': 'metrics',
     'candidates': 'candidates',
     'closure': 'closure',
+    'meshes': 'meshes',
     'execute': 'execute',
     'bags': 'bags',
     'learning': 'learning',
