@@ -1,4 +1,4 @@
-"""One way to fan work out: the process pool and progress bar every parallel command uses.
+"""The local engine: a process pool on this machine (the default of every parallel command).
 
 An engine runs ``fn(task)`` for many tasks. Workers are started with ``spawn`` (a forked child
 would inherit the caller's threads and pybullet clients) and each runs ``initializer(*initargs)``
@@ -9,6 +9,9 @@ job, or a single task, everything runs in the calling process: no pool is worth 
 >>> with LocalEngine(jobs=2, initializer=init, initargs=(settings,)) as engine:
 ...     for index, result in engine.as_completed(run_one, tasks):
 ...         write(result)
+
+Every task is timed on its worker (:mod:`graspq_core.engine.stats`); :meth:`LocalEngine.summary`
+gives per-worker throughput and the overhead per task.
 """
 
 import multiprocessing
@@ -18,12 +21,13 @@ from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures import as_completed as _futures_completed
 from concurrent.futures.process import BrokenProcessPool
 
+from graspq_core.engine.stats import TaskLog, timed_call
 from graspq_core.errors import GraspqError, InputError
 
 
 class EngineUnavailable(GraspqError):
     """The workers could not be started (e.g. a script without an ``if __name__ ==
-    '__main__'`` guard cannot start spawn workers)."""
+    '__main__'`` guard cannot start spawn workers), or too many of them died."""
 
 
 def default_jobs(jobs=None):
@@ -40,6 +44,10 @@ def progress(total=None, desc=None, unit='it', enabled=True, iterable=None):
     from tqdm import tqdm
     return tqdm(iterable, total=total, desc=desc, unit=unit, file=sys.stderr,
                 disable=None if enabled else True)
+
+
+def _units(weight, result):
+    return 1.0 if weight is None else float(weight(result))
 
 
 class LocalEngine:
@@ -61,12 +69,19 @@ class LocalEngine:
         self.initargs = tuple(initargs)
         self._pool = None
         self._initialized_here = False
+        self.log = TaskLog()
+        self.log.shared_clock = True
 
     def __enter__(self):
         return self
 
     def __exit__(self, *exc):
         self.close()
+
+    def summary(self, units='tasks', batch=None):
+        """Per-worker throughput and overhead of the tasks run so far
+        (:meth:`graspq_core.engine.stats.TaskLog.summary`)."""
+        return self.log.summary(self.name, self.jobs, units, batch)
 
     def close(self):
         """Stop the workers (waiting for running tasks)."""
@@ -106,40 +121,60 @@ class LocalEngine:
             self._pool = None
             raise EngineUnavailable(f'the worker processes could not start ({exc})') from None
 
-    def as_completed(self, fn, tasks):
-        """Yield ``(index, fn(task))`` as each task finishes (in order when run in process)."""
-        tasks = list(tasks)
-        if self._in_process(len(tasks)):
-            self._init_here()
-            for i, task in enumerate(tasks):
-                yield i, fn(task)
-            return
-        futures = {self.submit(fn, task): i for i, task in enumerate(tasks)}
-        try:
-            for future in _futures_completed(futures):
-                yield futures[future], future.result()
-        except BrokenProcessPool as exc:
-            self._pool = None
-            raise EngineUnavailable(f'a worker process died ({exc})') from None
-        finally:
-            for future in futures:
-                future.cancel()
+    def as_completed(self, fn, tasks, weight=None):
+        """Yield ``(index, fn(task))`` as each task finishes (in order when run in process).
 
-    def map(self, fn, tasks):
+        ``weight(result)``, when given, is the task's number of work units (e.g. tries) for the
+        per-worker throughput of :meth:`summary`.
+        """
+        tasks = list(tasks)
+        batch = self.log.begin_batch()
+        try:
+            if self._in_process(len(tasks)):
+                self._init_here()
+                for i, task in enumerate(tasks):
+                    result, info = timed_call(fn, task)
+                    self.log.add(batch, info, _units(weight, result))
+                    yield i, result
+                return
+            futures = {self.submit(timed_call, fn, task): i for i, task in enumerate(tasks)}
+            try:
+                for future in _futures_completed(futures):
+                    result, info = future.result()
+                    self.log.add(batch, info, _units(weight, result))
+                    yield futures[future], result
+            except BrokenProcessPool as exc:
+                self._pool = None
+                raise EngineUnavailable(f'a worker process died ({exc})') from None
+            finally:
+                for future in futures:
+                    future.cancel()
+        finally:
+            self.log.end_batch()
+
+    def map(self, fn, tasks, weight=None):
         """Yield ``fn(task)`` for every task, in task order."""
         tasks = list(tasks)
-        if self._in_process(len(tasks)):
-            self._init_here()
-            for task in tasks:
-                yield fn(task)
-            return
-        futures = [self.submit(fn, task) for task in tasks]
+        batch = self.log.begin_batch()
         try:
-            for future in futures:
-                yield future.result()
-        except BrokenProcessPool as exc:
-            self._pool = None
-            raise EngineUnavailable(f'a worker process died ({exc})') from None
+            if self._in_process(len(tasks)):
+                self._init_here()
+                for task in tasks:
+                    result, info = timed_call(fn, task)
+                    self.log.add(batch, info, _units(weight, result))
+                    yield result
+                return
+            futures = [self.submit(timed_call, fn, task) for task in tasks]
+            try:
+                for future in futures:
+                    result, info = future.result()
+                    self.log.add(batch, info, _units(weight, result))
+                    yield result
+            except BrokenProcessPool as exc:
+                self._pool = None
+                raise EngineUnavailable(f'a worker process died ({exc})') from None
+            finally:
+                for future in futures:
+                    future.cancel()
         finally:
-            for future in futures:
-                future.cancel()
+            self.log.end_batch()
