@@ -1,8 +1,13 @@
 """Running clusters in a worker process: one world (pybullet client) per object variant and hand.
 
-Spawn-safe: the pool's initializer only records the settings; worlds are built on first use and
-reused for every later cluster of the same object variant in that process. The worlds of a
-process live in one bounded cache (:data:`MAX_WORLDS`, least recently used closed first).
+Spawn-safe: the engine's initializer (:func:`init`) only records the settings; worlds are built on
+first use and reused for every later cluster of the same object variant in that process (a Ray
+actor is such a process, kept for the whole campaign). The worlds of a process live in one
+bounded cache (:data:`MAX_WORLDS`, least recently used closed first).
+
+Workers on other machines (the Ray engine) get :func:`portable_settings` instead: the object
+variants, the hand and the execution settings loaded once in the driver, so that nothing is
+read from the driver's files and nothing is re-read per task.
 """
 
 import time
@@ -20,6 +25,13 @@ from graspq_core.execution.world import World
 
 #: Worlds (two pybullet clients each) a process keeps at most.
 MAX_WORLDS = 4
+#: Run every cluster in a new pybullet world (object, hand and settings still loaded once per
+#: process). A world that ran other clusters keeps state that pybullet's saveState / restoreState
+#: does not cover, and its next tries differ from those of a new world (measured: every try of a
+#: 4-cluster campaign differed between --jobs 1 and --jobs 2). A new world costs about 0.1 s
+#: per cluster and makes a cluster's tries depend only on the settings, the candidate, the
+#: orientation and the seed: the same on any worker, engine and schedule.
+FRESH_WORLD_PER_CLUSTER = True
 _STATE = {'settings': None}
 
 
@@ -33,10 +45,37 @@ _WORLDS = BoundedCache(MAX_WORLDS, on_evict=_close_world)
 
 
 def init(settings):
-    """Pool initializer; settings : dict with object_spec, hand, config, config_path,
-    record_stream."""
+    """Engine initializer; settings : dict with object_spec, hand (name, folder or HandModel),
+    config, config_path, record_stream, and optionally objects (variant -> ObjectModel, see
+    :func:`portable_settings`)."""
     _STATE['settings'] = settings
     clear_worlds()
+
+
+def _plain(value):
+    return {k: _plain(v) for k, v in value.items()} if isinstance(value, dict) else value
+
+
+def portable_settings(settings):
+    """``(settings,)`` for workers that do not share this machine's files: the object's
+    variants (light and heavy, or the one of a given mass / density) and the hand loaded here,
+    the execution settings read here (the ``config_path`` file merged into ``config``)."""
+    from graspq_core.hands import load_hand
+    from graspq_core.objects import load_object
+    out = dict(settings)
+    spec = dict(out['object_spec'])
+    if spec.get('mass') is not None or spec.get('density') is not None:
+        out['objects'] = {'custom': load_object(**spec)}
+    else:
+        out['objects'] = {v: load_object(**{**spec, 'variant': v}) for v in ('light', 'heavy')}
+    out['hand'] = load_hand(out['hand'])
+    out['config'] = _plain(load_config(out.get('config_path'), out.get('config')))
+    out['config_path'] = None
+    return (out,)
+
+
+#: what the Ray engine ships instead of init's arguments (graspq_core.engine.ray)
+init.portable = portable_settings
 
 
 def clear_worlds():
@@ -44,14 +83,24 @@ def clear_worlds():
     _WORLDS.clear()
 
 
+def _hand_key(hand):
+    path = getattr(hand, 'urdf_path', None)
+    return str(hand) if path is None else f'{hand.name}@{path}'
+
+
 def cached_world(object_spec, hand, config=None, config_path=None):
-    """(World, ArmKinematics) of this process for an object (load_object keyword arguments) and
-    hand, built on first use and kept in the bounded cache."""
-    key = (repr(sorted(object_spec.items())), str(hand), repr(config), str(config_path))
+    """(World, ArmKinematics) of this process for an object (load_object keyword arguments, or
+    a loaded ObjectModel) and hand, built on first use and kept in the bounded cache."""
+    if isinstance(object_spec, dict):
+        what = repr(sorted(object_spec.items()))
+    else:
+        what = ('model', object_spec.id, object_spec.variant, id(object_spec))
+    key = (what, _hand_key(hand), repr(config), str(config_path))
 
     def make():
         from graspq_core.objects import load_object
-        world = World.create(load_object(**object_spec), hand, load_config(config_path, config))
+        obj = load_object(**object_spec) if isinstance(object_spec, dict) else object_spec
+        world = World.create(obj, hand, load_config(config_path, config))
         return world, ArmKinematics(world.urdf_path, world.cfg.arm)
 
     return _WORLDS.get(key, make)
@@ -60,9 +109,13 @@ def cached_world(object_spec, hand, config=None, config_path=None):
 def get_world(variant):
     """(World, ArmKinematics) of this process's campaign (:func:`init`) for an object variant."""
     s = _STATE['settings']
-    spec = dict(s['object_spec'])
-    if spec.get('mass') is None and spec.get('density') is None:
-        spec['variant'] = variant
+    objects = s.get('objects')
+    if objects:
+        spec = objects[variant]
+    else:
+        spec = dict(s['object_spec'])
+        if spec.get('mass') is None and spec.get('density') is None:
+            spec['variant'] = variant
     return cached_world(spec, s['hand'], s.get('config'), s.get('config_path'))
 
 
@@ -90,7 +143,17 @@ def run_cluster_task(task):
     dict: cluster_id, results (list of TryResult), wall (s)
     """
     start = time.perf_counter()
-    world, kin = get_world(task['variant'])
+    cached, kin = get_world(task['variant'])
+    world = World.create(cached.obj, cached.hand, cached.cfg) if FRESH_WORLD_PER_CLUSTER \
+        else cached
+    try:
+        return _run_cluster(task, world, kin, start)
+    finally:
+        if world is not cached:
+            world.close()
+
+
+def _run_cluster(task, world, kin, start):
     cand = task['candidate']
     cluster_id, group_id = cluster_ids(cand.id, task['orientation_id'], task['variant'])
     record_stream = bool(_STATE['settings'].get('record_stream', True))
