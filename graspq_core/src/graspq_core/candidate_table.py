@@ -15,7 +15,7 @@ import time
 import numpy as np
 
 from graspq_core.constants import METRIC_NAMES
-from graspq_core.engine import LocalEngine, default_jobs
+from graspq_core.engine import make_engine
 from graspq_core.engine import progress as engine_progress
 from graspq_core.errors import InputError
 
@@ -85,11 +85,10 @@ def done_ids(path):
 _WORKER = {}
 
 
-def _init_worker(object_spec, hand_name):
+def _init_worker(obj, hand):
     from graspq_core.hands import load_hand
-    from graspq_core.objects import load_object
-    _WORKER['object'] = load_object(**object_spec)
-    _WORKER['hand'] = load_hand(hand_name)
+    _WORKER['object'] = obj
+    _WORKER['hand'] = load_hand(hand)
 
 
 def _close_chunk(candidates):
@@ -102,7 +101,7 @@ def _close_chunk(candidates):
 
 
 def generate_table(object_spec, hand_name, out_dir, max_candidates=1000, seed=0, jobs=None,
-                   params=None, progress=True, chunk_size=8):
+                   params=None, progress=True, chunk_size=8, engine=None, address=None):
     """Generate, close and evaluate candidates into ``out_dir/candidates.csv``.
 
     Parameters
@@ -113,6 +112,7 @@ def generate_table(object_spec, hand_name, out_dir, max_candidates=1000, seed=0,
     max_candidates : int
     seed : int
     jobs : int or None, worker processes (default: all cores); 1 runs in this process
+    engine, address : the engine (:func:`graspq_core.engine.make_engine`; default local)
     params : CandidateParams or None (Table 4.2 defaults with ``max_candidates``)
     progress : bool, tqdm bar on stderr
     chunk_size : int, candidates per task
@@ -135,7 +135,6 @@ def generate_table(object_spec, hand_name, out_dir, max_candidates=1000, seed=0,
     path = os.path.join(str(out_dir), 'candidates.csv')
     done = done_ids(path)
     todo = [c for c in candidates if c.id not in done]
-    jobs = default_jobs(jobs)
     counts = {'ok': 0, 'in_collision': 0, 'no_contact': 0}
     force_closure = 0
     new_file = not os.path.isfile(path) or os.path.getsize(path) == 0
@@ -145,9 +144,8 @@ def generate_table(object_spec, hand_name, out_dir, max_candidates=1000, seed=0,
         if new_file:
             writer.writeheader()
         bar = engine_progress(len(todo), f'{obj.id} x {hand.name}', 'cand', progress)
-        hand_ref = str(hand.urdf_path.parent)
-        with LocalEngine(jobs, _init_worker, (object_spec, hand_ref)) as engine:
-            for rows in engine.map(_close_chunk, chunks):
+        with make_engine(engine, jobs, address, _init_worker, (obj, hand)) as pool:
+            for rows in pool.map(_close_chunk, chunks):
                 for row in rows:
                     writer.writerow(row)
                     counts[row['status']] += 1

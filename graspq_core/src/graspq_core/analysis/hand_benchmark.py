@@ -103,18 +103,21 @@ def predict_classes(predictor, table, obj):
     return np.asarray(CLASS_NAMES, dtype=object)[np.argmax(proba, axis=1)], proba
 
 
-def _sensitivity(obj, hand, candidates, references, variations, seed, jobs, progress):
+def _sensitivity(obj, hand, candidates, references, variations, seed, jobs, progress,
+                 engine=None):
     from graspq_core.analysis.sensitivity import run_sensitivity
     from graspq_core.closure import close_candidate
     order = np.random.default_rng(seed).permutation(len(candidates))
     # a pool costs a few seconds to spawn: only worth it for more than a handful of closures
-    sens_jobs = jobs if references * (variations + 1) >= 150 else 1
+    big = references * (variations + 1) >= 150
     return run_sensitivity(obj, hand, [candidates[i] for i in order], n=variations, seed=seed,
-                           close=close_candidate, max_references=references, jobs=sens_jobs,
-                           progress=progress)
+                           close=close_candidate, max_references=references,
+                           jobs=jobs if big else 1, progress=progress,
+                           engine=engine if big else None)
 
 
-def _hand_on_object(hand, object_name, obj, out, params, seed, jobs, predictor, progress):
+def _hand_on_object(hand, object_name, obj, out, params, seed, jobs, predictor, progress,
+                    engine=None):
     """Close one hand's candidates on one object (``out/tables/<hand>/<object>``) and predict.
 
     Returns
@@ -124,7 +127,7 @@ def _hand_on_object(hand, object_name, obj, out, params, seed, jobs, predictor, 
     from graspq_core.candidate_table import generate_table
     table_dir = out / 'tables' / hand.name / obj.id
     generate_table({'name': object_name}, str(hand.urdf_path.parent), table_dir,
-                   seed=seed, jobs=jobs, params=params, progress=progress)
+                   seed=seed, jobs=jobs, params=params, progress=progress, engine=engine)
     table = pd.read_csv(table_dir / 'candidates.csv')
     status = table['status'].astype(str)
     ok = table[status == 'ok'].copy()
@@ -145,7 +148,8 @@ def _hand_on_object(hand, object_name, obj, out, params, seed, jobs, predictor, 
 
 
 def benchmark_hands(hands, objects, out_dir, candidates=100, seed=0, jobs=None, model=None,
-                    sensitivity_references=2, sensitivity_variations=20, progress=True):
+                    sensitivity_references=2, sensitivity_variations=20, progress=True,
+                    engine=None):
     """Generate, close and evaluate candidates of several hands on several objects.
 
     Parameters
@@ -160,6 +164,7 @@ def benchmark_hands(hands, objects, out_dir, candidates=100, seed=0, jobs=None, 
     sensitivity_references : int, references per hand and object for GSI_N (0: skip)
     sensitivity_variations : int, pose variations per reference
     progress : bool
+    engine : EngineChoice, 'local', 'ray' or None (local); :func:`graspq_core.engine.make_engine`
 
     Returns
     -------
@@ -192,14 +197,15 @@ def benchmark_hands(hands, objects, out_dir, candidates=100, seed=0, jobs=None, 
         start = time.perf_counter()
         for object_name, obj in loaded.items():
             count_row, part = _hand_on_object(hand, object_name, obj, out, params, seed, jobs,
-                                              predictor, progress)
+                                              predictor, progress, engine)
             count_rows.append(count_row)
             grasp_parts.append(part)
             if sensitivity_references > 0:
                 cands = generate_candidates(obj, hand, params, seed=seed)
                 if cands:
                     runs.append(_sensitivity(obj, hand, cands, sensitivity_references,
-                                             sensitivity_variations, seed, jobs, progress))
+                                             sensitivity_variations, seed, jobs, progress,
+                                             engine))
         seconds[hand.name] = time.perf_counter() - start
     counts = pd.DataFrame(count_rows)
     grasps = (pd.concat(grasp_parts, ignore_index=True) if grasp_parts else pd.DataFrame())

@@ -23,7 +23,7 @@ import pandas as pd
 
 from graspq_core.analysis.perturbation import SIGMA_ROTATION, SIGMA_TRANSLATION, perturb_pose
 from graspq_core.constants import METRIC_NAMES
-from graspq_core.engine import LocalEngine
+from graspq_core.engine import make_engine
 from graspq_core.engine import progress as progress_bar
 from graspq_core.errors import InputError
 
@@ -365,7 +365,7 @@ def _reference_task(task):
 def run_sensitivity(obj, hand, references, n=50, seed=0, close=None,
                     sigma_translation=SIGMA_TRANSLATION, sigma_rotation=SIGMA_ROTATION,
                     metric_names=METRIC_NAMES, require_force_closure=True, max_references=None,
-                    jobs=1, progress=True):
+                    jobs=1, progress=True, engine=None, address=None):
     """Close reference grasps and ``n`` pose variations of each (thesis 4.3.1).
 
     Parameters
@@ -396,6 +396,9 @@ def run_sensitivity(obj, hand, references, n=50, seed=0, close=None,
         Worker processes (None: all cores); 1 runs in this process.
     progress : bool
         Show a progress bar on stderr.
+    engine, address
+        The engine (:func:`graspq_core.engine.make_engine`; default local). Object, hand and
+        ``close`` go to each worker once; a task is one reference and its variations.
 
     Returns
     -------
@@ -409,13 +412,30 @@ def run_sensitivity(obj, hand, references, n=50, seed=0, close=None,
         raise InputError(f'number of variations must be a positive integer, got {n}')
     references = list(references)
     names = tuple(metric_names)
-    tasks = [(obj, hand, cand, j, int(n), seed, close, sigma_translation, sigma_rotation, names,
-              require_force_closure) for j, cand in enumerate(references)]
-    outcomes = _close_references(tasks, jobs, max_references, progress)
+    shared = (obj, hand, int(n), seed, close, sigma_translation, sigma_rotation, names,
+              require_force_closure)
+    tasks = list(enumerate(references))
+    outcomes = _close_references(tasks, jobs, max_references, progress, shared, engine, address)
     return _assemble_run(obj, hand, references, outcomes, names)
 
 
-def _close_references(tasks, jobs, max_references, progress):
+_SHARED = {}
+
+
+def _init_shared(shared):
+    """Engine initializer: what every reference task of a run shares (object, hand, close...)."""
+    _SHARED['run'] = shared
+
+
+def _shared_reference_task(item):
+    """:func:`_reference_task` of one ``(index, candidate)`` with the worker's shared part."""
+    obj, hand, n, seed, close, sigma_t, sigma_r, names, require_fc = _SHARED['run']
+    index, candidate = item
+    return _reference_task((obj, hand, candidate, index, n, seed, close, sigma_t, sigma_r, names,
+                            require_fc))
+
+
+def _close_references(tasks, jobs, max_references, progress, shared, engine=None, address=None):
     """The :class:`ReferenceOutcome` of every task, in order, until ``max_references`` closed.
 
     A reference that fails costs one closure, one that holds 1 + n: batches of about as many
@@ -424,14 +444,15 @@ def _close_references(tasks, jobs, max_references, progress):
     """
     wanted = len(tasks) if max_references is None else int(max_references)
     outcomes, found, start = [], 0, 0
-    with LocalEngine(jobs) as engine, \
+    with make_engine(engine, jobs, address, _init_shared, (shared,)) as pool, \
             progress_bar(min(wanted, len(tasks)), 'sensitivity', 'ref', progress) as bar:
-        parallel = engine.jobs > 1 and len(tasks) > 1
+        # a Ray engine learns its number of workers (the cluster's CPUs) when it starts
+        parallel = (pool.name == 'ray' or pool.jobs > 1) and len(tasks) > 1
         while start < len(tasks) and found < wanted:
-            size = max(2 * engine.jobs, wanted - found) if parallel else 1
+            size = max(2 * (pool.jobs or 1), wanted - found) if parallel else 1
             batch = tasks[start:start + size]
             start += len(batch)
-            for outcome in engine.map(_reference_task, batch):
+            for outcome in pool.map(_shared_reference_task, batch):
                 if found == wanted:
                     outcome.reason = 'surplus'
                 elif outcome.reason is None:

@@ -55,7 +55,7 @@ def best_design(table, decimals=2):
 
 
 def run_sweep(hand, grid, objects, out_dir, candidates=100, seed=0, jobs=None, model=None,
-              sensitivity_references=0, sensitivity_variations=20, progress=True):
+              sensitivity_references=0, sensitivity_variations=20, progress=True, engine=None):
     """Generate the variants of a hand over a grid and benchmark them.
 
     Parameters
@@ -63,7 +63,7 @@ def run_sweep(hand, grid, objects, out_dir, candidates=100, seed=0, jobs=None, m
     hand : str, base hand name or folder (its YAML must declare the ``parameters``)
     grid : list of (name, list of float), from :func:`graspq_core.hands.variants.parse_range`
     objects, candidates, seed, jobs, model, sensitivity_references, sensitivity_variations,
-    progress : as :func:`graspq_core.analysis.hand_benchmark.benchmark_hands`
+    progress, engine : as :func:`graspq_core.analysis.hand_benchmark.benchmark_hands`
     out_dir : str or Path; variants go to ``out_dir/variants``
 
     Returns
@@ -80,7 +80,8 @@ def run_sweep(hand, grid, objects, out_dir, candidates=100, seed=0, jobs=None, m
     predictor, source = resolve_predictor(model)   # fail before generating anything
     folders = [make_variant(base, values, Path(out_dir) / 'variants') for values in points]
     result = benchmark_hands([str(f) for f in folders], objects, out_dir, candidates, seed, jobs,
-                             predictor, sensitivity_references, sensitivity_variations, progress)
+                             predictor, sensitivity_references, sensitivity_variations, progress,
+                             engine)
     result.settings['model'] = source
     names = [load_hand(str(f)).name for f in folders]
     params = pd.DataFrame(points, index=pd.Index(names, name='hand'))

@@ -36,7 +36,7 @@ import numpy as np
 
 from graspq_core import constants
 from graspq_core.constants import METRIC_NAMES
-from graspq_core.engine import LocalEngine, default_jobs
+from graspq_core.engine import make_engine
 from graspq_core.engine import progress as engine_progress
 from graspq_core.errors import InputError
 from graspq_core.execution import worker
@@ -66,7 +66,8 @@ class CampaignSpec:
     seed : int
     bag : str or None, bag folder
     out_dir : str or None, folder of tries.csv (default: the bag's parent, else '.')
-    jobs : int or None (all cores)
+    jobs : int or None (all cores; with the Ray engine all CPUs of the cluster)
+    engine : EngineChoice, 'local', 'ray' or None (local); address : Ray cluster address
     config_path, config : execution settings file / overrides
     record_stream : bool, record poses and joints of every try for the bag
     """
@@ -86,6 +87,8 @@ class CampaignSpec:
     bag: str = None
     out_dir: str = None
     jobs: int = None
+    engine: object = None
+    address: str = None
     config_path: str = None
     config: dict = None
     record_stream: bool = True
@@ -278,7 +281,8 @@ def _candidate_entries(spec, hand):
         from graspq_core.candidate_table import generate_table
         path = generate_table(dict(spec.object_spec), spec.hand, spec.table_dir,
                               max_candidates=spec.generate, seed=spec.seed,
-                              jobs=spec.jobs)['path']
+                              jobs=spec.jobs, engine=spec.engine,
+                              address=spec.address)['path']
     return candidates_from_table(path, hand), closure_statuses(path)
 
 
@@ -334,7 +338,8 @@ def run_campaign(spec, progress=True):
     -------
     dict summary: tries, scores (SUCCESS/FAIL/UNKNOWN counts), not_valid_share, clusters,
     clusters_skipped, cluster_labels, group_labels, candidates, elapsed_s (all of it),
-    execution_s (running the tries), sim_s, sim_per_wall (sim_s / execution_s), table, bag
+    execution_s (running the tries), sim_s, sim_per_wall (sim_s / execution_s), table, bag,
+    engine (per-worker throughput and overhead, :meth:`graspq_core.engine.stats.TaskLog.summary`)
     """
     from graspq_core.hands import load_hand
 
@@ -355,15 +360,17 @@ def run_campaign(spec, progress=True):
     log = TryLog(table, spec.bag, _static_frames(spec) if spec.bag is not None else (),
                  {c.id: m for c, m, _ in chosen})
     exec_start = time.perf_counter()
-    jobs = max(1, min(default_jobs(spec.jobs), len(tasks)))
-    with log, LocalEngine(jobs, worker.init, (_settings(spec),)) as engine, \
+    with log, make_engine(spec.engine, spec.jobs, spec.address, worker.init, (_settings(spec),),
+                          limit=len(tasks)) as engine, \
             engine_progress(len(tasks), f'{spec.object_spec.get("name")} x {spec.hand}',
                             'cluster', progress) as bar:
-        for _, out in engine.as_completed(worker.run_cluster_task, tasks):
+        for _, out in engine.as_completed(worker.run_cluster_task, tasks,
+                                          weight=lambda out: len(out['results'])):
             log.write_cluster(out['results'])
             bar.update(1)
             bar.set_postfix(tries=log.tries, ok=log.counts['SUCCESS'], fail=log.counts['FAIL'],
                             nv=log.counts['UNKNOWN'])
+        engine_summary = engine.summary('tries')
     execution_s = time.perf_counter() - exec_start
     rows, groups = label_groups(table)
     clusters_seen = {row['cluster_id']: row['cluster_label'] for row in rows}
@@ -381,7 +388,8 @@ def run_campaign(spec, progress=True):
             'elapsed_s': time.perf_counter() - start, 'execution_s': execution_s,
             'sim_s': log.sim_s,
             'sim_per_wall': log.sim_s / execution_s if execution_s > 0 and tries else 0.0,
-            'table': str(table), 'bag': None if spec.bag is None else str(spec.bag)}
+            'table': str(table), 'bag': None if spec.bag is None else str(spec.bag),
+            'engine': engine_summary}
 
 
 def summary_json(summary):

@@ -13,7 +13,7 @@ from graspq_core.errors import InputError
 
 def run_campaigns(objects, hands, out, per_object=8, orientations=2, variants=('light', 'heavy'),
                   generate=200, selection='stratified', rule=None, seed=0, jobs=None,
-                  record_stream=False, mass=None, density=None, progress=True):
+                  record_stream=False, mass=None, density=None, progress=True, engine=None):
     """Execute candidates of every object with every hand; returns a summary dict.
 
     Parameters
@@ -24,6 +24,7 @@ def run_campaigns(objects, hands, out, per_object=8, orientations=2, variants=('
     per_object : int, candidates executed per object and hand
     orientations : int, stable poses (gravity vectors) per candidate
     variants : tuple of 'light' / 'heavy' (ignored for meshes given a mass or density)
+    engine : EngineChoice, 'local', 'ray' or None (local); :func:`graspq_core.engine.make_engine`
     """
     from graspq_core.datasets_io import read_tries_csv, write_tries_csv
     from graspq_core.execution.campaign import CampaignSpec, run_campaign
@@ -45,10 +46,11 @@ def run_campaigns(objects, hands, out, per_object=8, orientations=2, variants=('
                 object_spec=spec, hand=hand, top=per_object, generate=generate,
                 selection=selection, orientations=orientations, variants=tuple(variants),
                 rule=rule or StopRule(), seed=seed, bag=os.path.join(run_dir, 'bag'),
-                out_dir=run_dir, jobs=jobs, record_stream=record_stream), progress=progress)
+                out_dir=run_dir, jobs=jobs, engine=engine, record_stream=record_stream),
+                progress=progress)
             runs.append({'object': object_id, 'hand': hand, **{
                 k: summary[k] for k in ('tries', 'scores', 'cluster_labels', 'dropped',
-                                        'elapsed_s')}})
+                                        'elapsed_s', 'engine')}})
             if os.path.isfile(summary['table']):
                 rows.extend(read_tries_csv(summary['table']))
     table = os.path.join(out, 'tries.csv')

@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 
-from graspq_core.engine import LocalEngine
+from graspq_core.engine import make_engine
 from graspq_core.engine import progress as engine_progress
 from graspq_core.errors import InputError
 from graspq_core.execution.worker import cached_world
@@ -57,13 +57,15 @@ def _task(task):
     return task['group_id'], rate, valid, seconds
 
 
-def annotate(data_dir, n=30, objects=None, seed=0, jobs=None, progress=True):
+def annotate(data_dir, n=30, objects=None, seed=0, jobs=None, progress=True, engine=None,
+             address=None):
     """Add ``physics_success_rate`` and ``physics_seconds`` columns to ``data_dir/tries.csv``.
 
     One value per group (candidate): its perturbed simulations run on the light variant in the
     candidate's first recorded orientation. The candidate poses come from the campaign's
     ``runs/<object>__<hand>/candidates.csv`` tables. ``objects`` restricts the work (e.g. to the
-    held-out test objects); other rows keep NaN.
+    held-out test objects); other rows keep NaN. ``engine``, ``address``: the engine
+    (:func:`graspq_core.engine.make_engine`; default local).
     """
     import pandas as pd
 
@@ -92,9 +94,9 @@ def annotate(data_dir, n=30, objects=None, seed=0, jobs=None, progress=True):
                               'candidate': cand, 'group_id': row.group_id, 'n': n,
                               'orientation_id': int(row.orientation_id), 'seed': seed})
     results = {}
-    with LocalEngine(jobs) as engine, \
+    with make_engine(engine, jobs, address) as pool, \
             engine_progress(len(tasks), 'physics metric', 'candidate', progress) as bar:
-        for group_id, rate, valid, seconds in engine.map(_task, tasks):
+        for group_id, rate, valid, seconds in pool.map(_task, tasks):
             results[group_id] = (rate, valid, seconds)
             bar.update(1)
     # earlier annotations of other objects are kept
