@@ -4,8 +4,8 @@ Each writes a report folder (``report.md`` with PNGs, CSVs and JSON beside it) u
 """
 
 import json
-import os
 
+from graspq_core.engine import add_engine_arguments, engine_choice
 from graspq_core.errors import GraspqError, InputError
 
 
@@ -88,7 +88,7 @@ def _sensitivity(args):
     order = np.random.default_rng(args.seed).permutation(len(candidates))
     run = run_sensitivity(obj, hand, [candidates[i] for i in order], n=args.variations,
                           seed=args.seed, close=close_candidate, max_references=args.references,
-                          jobs=args.jobs)
+                          jobs=args.jobs, engine=engine_choice(args))
     tried = len(run.reference_ids) + sum(run.skipped_references.values())
     if not run.reference_ids:
         raise InputError(f'none of {tried} candidates of {args.hand} on {args.object} closes '
@@ -153,6 +153,5 @@ def register(subparsers):
                         'variability); default: the thesis\'s P10 / P90')
     p.add_argument('--form', choices=('rms', 'literal'), default='rms',
                    help='sigma of a reference: rms (default) or the thesis\'s printed formula')
-    p.add_argument('--jobs', type=int, default=os.cpu_count(),
-                   help='worker processes (default: all cores)')
+    add_engine_arguments(p)
     p.set_defaults(func=_sensitivity)

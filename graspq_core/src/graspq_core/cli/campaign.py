@@ -3,6 +3,7 @@
 import json
 import sys
 
+from graspq_core.engine import add_engine_arguments, engine_choice
 from graspq_core.errors import InputError
 
 
@@ -25,7 +26,8 @@ def _run(args):
                             generate=args.generate, selection=args.select,
                             rule=StopRule.parse(args.tries), seed=args.seed, jobs=args.jobs,
                             record_stream=args.stream, mass=args.mass, density=args.density,
-                            progress=not args.json or sys.stderr.isatty())
+                            progress=not args.json or sys.stderr.isatty(),
+                            engine=engine_choice(args))
     if args.json:
         print(json.dumps(summary, default=float))
     else:
@@ -55,7 +57,7 @@ def register(subparsers):
     p.add_argument('--select', choices=('random', 'best', 'stratified'), default='stratified')
     p.add_argument('--tries', default='3-5', help='valid tries per cluster, MIN-MAX')
     p.add_argument('--seed', type=int, default=0)
-    p.add_argument('--jobs', type=int, help='worker processes (default: all cores)')
+    add_engine_arguments(p)
     p.add_argument('--mass', type=float, help='kg, for mesh paths')
     p.add_argument('--density', type=float, help='kg/m^3, for mesh paths')
     p.add_argument('--stream', action='store_true',
@@ -69,7 +71,7 @@ def _physics(args):
     from graspq_core.execution.physics_metric import annotate
     objects = _split(args.objects) or None
     summary = annotate(args.data, n=args.n, objects=objects, seed=args.seed, jobs=args.jobs,
-                       progress=not args.json or sys.stderr.isatty())
+                       progress=not args.json or sys.stderr.isatty(), engine=engine_choice(args))
     print(json.dumps(summary) if args.json else
           f"physics metric for {summary['candidates']} candidates (N = {summary['n']}): "
           f"{summary['seconds_per_candidate']:.2f} s per candidate; wrote {summary['table']}")
@@ -86,6 +88,6 @@ def register_physics(subparsers):
     p.add_argument('--n', type=int, default=30, help='simulations per candidate (default 30)')
     p.add_argument('--objects', help='only these objects (e.g. the held-out test objects)')
     p.add_argument('--seed', type=int, default=0)
-    p.add_argument('--jobs', type=int)
+    add_engine_arguments(p)
     p.add_argument('--json', action='store_true')
     p.set_defaults(func=_physics)

@@ -3,6 +3,7 @@
 import json
 import sys
 
+from graspq_core.engine import add_engine_arguments, engine_choice, summary_line
 from graspq_core.errors import InputError
 
 
@@ -34,6 +35,7 @@ def _execute(args):
                             orientation_ids=ids,
                             variants=variants, rule=StopRule.parse(args.tries), seed=args.seed,
                             bag=args.bag, out_dir=args.out, jobs=args.jobs,
+                            engine=engine_choice(args),
                             config_path=args.config, config=overrides,
                             record_stream=not args.no_stream)
     summary = run_campaign(campaign, progress=not args.json or sys.stderr.isatty())
@@ -53,6 +55,7 @@ def _execute(args):
             print('nothing was executed: no candidate passed the closure and step 3 '
                   '(see "not executed")')
         print(f'table: {summary["table"]}' + (f'  bag: {summary["bag"]}' if summary['bag'] else ''))
+        print(summary_line(summary['engine'], 'tries'))
     return 0
 
 
@@ -88,6 +91,6 @@ def register(subparsers):
     p.add_argument('--set', help='JSON overrides of the execution settings')
     p.add_argument('--no-stream', action='store_true',
                    help='do not record pose / joint time series in the bag')
-    p.add_argument('--jobs', type=int, default=None, help='worker processes (default: all cores)')
+    add_engine_arguments(p)
     p.add_argument('--json', action='store_true', help='print a JSON summary')
     p.set_defaults(func=_execute)

@@ -3,6 +3,7 @@
 import json
 import os
 
+from graspq_core.engine import add_engine_arguments, engine_choice
 from graspq_core.errors import InputError
 
 
@@ -27,7 +28,7 @@ def _generate(args):
         raise InputError(f'--jobs must be at least 1, got {args.jobs}')
     out = args.out or os.path.join('graspq_out', f'{args.object}_{args.hand}'.replace(os.sep, '_'))
     summary = generate_table(_object_spec(args), args.hand, out, seed=args.seed, jobs=args.jobs,
-                             params=_params(args))
+                             params=_params(args), engine=engine_choice(args))
     if args.json:
         print(json.dumps(summary))
     else:
@@ -76,7 +77,7 @@ def register(subparsers):
     p = subparsers.add_parser('generate', help='candidates, closures and metrics into a table')
     _common(p)
     p.add_argument('--out', default=None, help='output folder (candidates.csv is written there)')
-    p.add_argument('--jobs', type=int, default=None, help='worker processes (default: all cores)')
+    add_engine_arguments(p)
     p.set_defaults(func=_generate)
     p = subparsers.add_parser('render', help='picture of one closed candidate (headless)')
     _common(p)

@@ -3,6 +3,7 @@ benchmark (thesis 6.2, 6.4) and design sweeps (thesis 6.5)."""
 
 import json
 
+from graspq_core.engine import add_engine_arguments, engine_choice
 from graspq_core.hands import list_hands, load_hand
 
 
@@ -70,7 +71,8 @@ def _benchmark(args):
                              args.out, candidates=args.candidates, seed=args.seed,
                              jobs=args.jobs, model=args.model,
                              sensitivity_references=args.sensitivity_references,
-                             sensitivity_variations=args.sensitivity_variations)
+                             sensitivity_variations=args.sensitivity_variations,
+                             engine=engine_choice(args))
     summary = write_benchmark_report(result, args.out)
     summary['timing'] = timing_note(result)
     lines = [f'{"hand":<28} {"grasps":>7} {"fc":>5} {"robust":>7} {"fragile":>8} {"futile":>7}']
@@ -90,7 +92,8 @@ def _sweep(args):
                                       candidates=args.candidates, seed=args.seed, jobs=args.jobs,
                                       model=args.model,
                                       sensitivity_references=args.sensitivity_references,
-                                      sensitivity_variations=args.sensitivity_variations)
+                                      sensitivity_variations=args.sensitivity_variations,
+                                      engine=engine_choice(args))
     summary = write_sweep_report(designs, result, best, grid, args.out, load_hand(args.hand).name)
     lines = [f'{len(designs)} designs; best {best} (robust {designs.loc[best, "robust"]:.3f}, '
              f'{int(designs.loc[best, "with_contact"])} grasps)', f'report: {summary["report"]}']
@@ -105,7 +108,7 @@ def _evaluation_options(p, sensitivity_default):
                    help='candidates per hand and object (default 100; thesis 1000)')
     p.add_argument('--model', default=None,
                    help='success model directory (default: the shipped model)')
-    p.add_argument('--jobs', type=int, default=None, help='worker processes (default all cores)')
+    add_engine_arguments(p)
     p.add_argument('--seed', type=int, default=0)
     p.add_argument('--sensitivity-references', type=int, default=sensitivity_default,
                    help=f'references per hand and object for GSI_N (default '
