@@ -1,0 +1,25 @@
+"""Fixtures shared by the core's test folders: one local Ray instance for the Ray engine tests."""
+
+import os
+import sys
+
+import pytest
+
+TESTS = os.path.dirname(os.path.abspath(__file__))
+
+
+@pytest.fixture(scope='session')
+def ray_instance():
+    """A Ray instance of 2 CPUs on this machine (loopback only), started by the tests and stopped
+    after them; the engines of the tests join it. Its workers can import ``engine_tasks``."""
+    os.environ['RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER'] = '0'   # services on 127.0.0.1 only
+    paths = [TESTS] + [p for p in os.environ.get('PYTHONPATH', '').split(os.pathsep) if p]
+    os.environ['PYTHONPATH'] = os.pathsep.join(paths)       # inherited by the Ray workers
+    import ray
+    if ray.is_initialized():
+        ray.shutdown()
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False, configure_logging=False,
+             object_store_memory=256 * 1024 ** 2)
+    yield ray
+    ray.shutdown()
+    sys.modules.pop('engine_tasks', None)
