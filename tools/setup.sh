@@ -20,13 +20,14 @@ if [ ! -x "$VENV/bin/python" ]; then
 fi
 
 # 2. Python dependencies (pinned; lock.txt pins the transitive ones)
-req_files=(requirements/core.txt requirements/ros.txt requirements/dev.txt requirements/lock.txt graspq_core/pyproject.toml bench/pyproject.toml)
+req_files=(requirements/core.txt requirements/ros.txt requirements/dev.txt requirements/ray.txt requirements/lock.txt graspq_core/pyproject.toml bench/pyproject.toml)
 req_stamp="$(stamp_of "${req_files[@]}")"
 if [ "$(cat "$VENV/.graspq-requirements" 2>/dev/null)" != "$req_stamp" ]; then
   log "installing pinned requirements (first run: a few minutes)"
   "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check --upgrade "pip==25.3" "setuptools==80.9.0" wheel
   "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check \
-    -c requirements/lock.txt -r requirements/core.txt -r requirements/ros.txt -r requirements/dev.txt
+    -c requirements/lock.txt -r requirements/core.txt -r requirements/ros.txt -r requirements/dev.txt \
+    -r requirements/ray.txt
   "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e graspq_core -e bench
   echo "$req_stamp" > "$VENV/.graspq-requirements"
   rm -f "$VENV/.graspq-cmake-fixed"
