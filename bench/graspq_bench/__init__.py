@@ -20,4 +20,5 @@ BENCHES = {
     'rank': 'rank',
     'tables': 'tables',
     'fidelity': 'fidelity',
+    'engine': 'engine',
 }
