@@ -12,7 +12,8 @@ on a Ray instance of this machine started by the bench. Figures: tries per hour 
 time of the measured batch, the driver's writing included), Ray's scaling efficiency at 2
 workers (tries/h with 2 / (2 x tries/h with 1); target >= 0.9), the overhead per task (the gap
 between two tasks on one worker, :mod:`graspq_core.engine.stats`; target <= 5 % of the work per
-task), and whether every configuration wrote the same tries.
+task), the driver's writing time per try (with and without streams: the ceiling of one driver),
+and whether every configuration wrote the same tries.
 """
 
 import json
@@ -77,25 +78,46 @@ def measure(engine_name, workers, tasks, settings, out_dir):
     t0 = time.perf_counter()
     with make_engine(engine_name, workers, initializer=worker.init,
                      initargs=(settings,)) as engine:
+        if engine.name == 'ray':
+            engine.start(workers, wait=True)       # every actor up before the warm-up
         warm = [_warmup_task(tasks[0], i) for i in range(workers)]
         for _ in engine.as_completed(worker.run_cluster_task, warm, weight=weight):
             pass
         startup = time.perf_counter() - t0
         log = TryLog(out_dir / 'tries.csv', str(out_dir / 'bag'))
-        start = time.perf_counter()
+        start, writing, clusters = time.perf_counter(), 0.0, []
         with log:
             for _, out in engine.as_completed(worker.run_cluster_task, tasks, weight=weight):
+                t = time.perf_counter()
                 log.write_cluster(out['results'])
+                writing += time.perf_counter() - t
+                clusters.append(out['results'])
         wall = time.perf_counter() - start
         summary = engine.summary('tries', batch=engine.log.batches)
+    # the driver's own cost per try: writing with streams (as measured) and without
+    bare = TryLog(out_dir / 'bare' / 'tries.csv', str(out_dir / 'bare' / 'bag'))
+    t = time.perf_counter()
+    with bare:
+        for results in clusters:
+            bare.write_cluster([_without_stream(r) for r in results])
+    bare_s = time.perf_counter() - t
     return {'engine': engine_name, 'workers': workers, 'clusters': len(tasks),
             'tries': log.tries, 'scores': dict(log.counts), 'wall_s': wall,
             'tries_per_hour': 3600.0 * log.tries / wall,
             'startup_s': startup, 'work_per_task_s': summary['work_per_task_s'],
+            'driver_write_per_try_s': writing / max(1, log.tries),
+            'driver_write_per_try_no_stream_s': bare_s / max(1, log.tries),
             'overhead_per_task_s': summary['overhead_per_task_s'],
             'overhead_share': summary['overhead_share'], 'idle_share': summary['idle_share'],
             'per_worker': [{k: w[k] for k in ('worker', 'tasks', 'tries', 'tries_per_hour',
                                               'busy_share')} for w in summary['per_worker']]}
+
+
+def _without_stream(result):
+    import copy
+    out = copy.copy(result)
+    out.stream = None
+    return out
 
 
 def _rows(path):
@@ -137,6 +159,11 @@ def run(args):
     ray_overhead = [results[k]['overhead_share'] for k in ('ray-1', 'ray-2') if k in results]
     if ray_overhead:
         figures['ray_overhead_share_max'] = max(ray_overhead)
+    writes = [r['driver_write_per_try_s'] for r in results.values()]
+    bare = [r['driver_write_per_try_no_stream_s'] for r in results.values()]
+    if writes:
+        figures['driver_write_per_try_s'] = min(writes)
+        figures['driver_write_per_try_no_stream_s'] = min(bare)
     reference = next(iter(rows.values()), None)
     figures['same_tries'] = all(r == reference for r in rows.values())
     figures['targets'] = {'ray_scaling_efficiency_2 >= 0.9':
@@ -159,6 +186,9 @@ def run(args):
                 'ray_2_vs_local_2'):
         if key in figures:
             print(f'  {key}: {figures[key]:.3f}')
+    if 'driver_write_per_try_s' in figures:
+        print(f'  driver writing per try: {1e3 * figures["driver_write_per_try_s"]:.1f} ms with '
+              f'streams, {1e3 * figures["driver_write_per_try_no_stream_s"]:.1f} ms without')
     print(f'  same tries in every configuration: {figures["same_tries"]}; targets: '
           + ', '.join(f'{k}: {"met" if v else "NOT met"}' for k, v in figures['targets'].items()))
     return 0

@@ -171,15 +171,16 @@ class RayEngine:
 
     def worker_pids(self):
         """Process ids of the live actors that are up (on their machines)."""
-        return [s['pid'] for s in self._slots if s['alive'] and 'ready' not in s]
+        return [s['pid'] for s in self._slots if s['alive'] and self._started(s, timeout=0)]
 
     def workers(self):
         """``host:pid`` of the live actors that are up."""
-        return [s['label'] for s in self._slots if s['alive'] and 'ready' not in s]
+        return [s['label'] for s in self._slots if s['alive'] and self._started(s, timeout=0)]
 
-    def start(self, workers=None):
+    def start(self, workers=None, wait=False):
         """Connect, ship the initializer's arguments and start ``workers`` actors (default
-        ``jobs``); returns self. Called by the first batch when not called before."""
+        ``jobs``), returning once one of them is up (``wait``: all of them); returns self.
+        Called by the first batch when not called before."""
         t0 = time.perf_counter()
         if self._ray is None:
             self._ray = connect(self.address, self.requested_jobs)
@@ -198,9 +199,14 @@ class RayEngine:
         new = []
         while sum(s['alive'] for s in self._slots) < want:
             new.append(self._new_slot())
-        self._wait_ready(new)
-        if new and self.log.startup_s is None:
-            self.log.startup_s = time.perf_counter() - t0
+        if new:
+            # tasks start as soon as one actor is up; the others join when they are (a cluster
+            # with fewer free CPUs than workers runs with those it has)
+            self._ray.wait([s['ready'] for s in new], num_returns=len(new) if wait else 1)
+            for slot in new:
+                self._started(slot, timeout=None if wait else 0)
+            if self.log.startup_s is None:
+                self.log.startup_s = time.perf_counter() - t0
         return self
 
     def _new_slot(self, slot=None):
@@ -231,10 +237,6 @@ class RayEngine:
             raise EngineUnavailable(f'a Ray worker could not start: {_first_line(exc)}') \
                 from None
         return True
-
-    def _wait_ready(self, slots):
-        for slot in slots:
-            self._started(slot)
 
     def _lose(self, slot):
         """Mark a slot's actor dead and start its replacement (which takes tasks once up)."""
