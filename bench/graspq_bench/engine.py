@@ -109,8 +109,12 @@ def measure(engine_name, workers, tasks, settings, out_dir):
             'driver_write_per_try_no_stream_s': bare_s / max(1, log.tries),
             'overhead_per_task_s': summary['overhead_per_task_s'],
             'overhead_share': summary['overhead_share'], 'idle_share': summary['idle_share'],
+            'cpu_share': summary['cpu_share'],
+            'tries_per_worker_cpu_hour': 3600.0 * log.tries / summary['cpu_s']
+            if summary['cpu_s'] > 0 else 0.0,
             'per_worker': [{k: w[k] for k in ('worker', 'tasks', 'tries', 'tries_per_hour',
-                                              'busy_share')} for w in summary['per_worker']]}
+                                              'busy_share', 'cpu_share')}
+                           for w in summary['per_worker']]}
 
 
 def _without_stream(result):
@@ -146,12 +150,15 @@ def run(args):
             sys.modules['ray'].shutdown()
     figures = {'object': 'box', 'hand': 'barrett', 'rule': '3-5', 'record_stream': True,
                'clusters': count, 'cores': os.cpu_count(), 'load_average_1min_before': load,
-               'configs': results}
+               'load_average_1min_after': os.getloadavg()[0], 'configs': results}
     tph = {k: v['tries_per_hour'] for k, v in results.items()}
+    cpu = {k: v['tries_per_worker_cpu_hour'] for k, v in results.items()}
     for kind in ('local', 'ray'):
         one, two = tph.get(f'{kind}-1'), tph.get(f'{kind}-2')
         if one and two:
             figures[f'{kind}_scaling_efficiency_2'] = two / (2 * one)
+            # per CPU second the workers got: what is left when other processes take cores
+            figures[f'{kind}_scaling_efficiency_2_per_cpu'] = cpu[f'{kind}-2'] / cpu[f'{kind}-1']
     if 'ray-1' in tph and 'local-1' in tph:
         figures['ray_1_vs_local_1'] = tph['ray-1'] / tph['local-1']
     if 'ray-2' in tph and 'local-2' in tph:
@@ -174,16 +181,20 @@ def run(args):
         print(json.dumps(figures, default=float))
         return 0
     print(f'engine bench: {count} clusters (box x barrett, tries 3-5, streams on) per '
-          f'configuration; {os.cpu_count()} cores, load {load:.2f} before')
+          f'configuration; {os.cpu_count()} cores, load {load:.2f} before, '
+          f'{os.getloadavg()[0]:.2f} after')
     for label, r in results.items():
         workers = ', '.join(f'{w["worker"]} {w["tries_per_hour"]:.0f}/h' for w in r['per_worker'])
         print(f'  {label:<8} {r["tries"]:>4} tries in {r["wall_s"]:6.1f} s -> '
               f'{r["tries_per_hour"]:7.0f} tries/h ({workers}); overhead '
               f'{1e3 * r["overhead_per_task_s"]:.1f} ms per task = '
               f'{100 * r["overhead_share"]:.2f} % of {r["work_per_task_s"]:.2f} s; '
-              f'start-up {r["startup_s"]:.1f} s')
-    for key in ('ray_scaling_efficiency_2', 'local_scaling_efficiency_2', 'ray_1_vs_local_1',
-                'ray_2_vs_local_2'):
+              f'start-up {r["startup_s"]:.1f} s; workers on a CPU {100 * r["cpu_share"]:.0f} % '
+              f'of their task time, {r["tries_per_worker_cpu_hour"]:.0f} tries per worker '
+              f'CPU-hour')
+    for key in ('ray_scaling_efficiency_2', 'ray_scaling_efficiency_2_per_cpu',
+                'local_scaling_efficiency_2', 'local_scaling_efficiency_2_per_cpu',
+                'ray_1_vs_local_1', 'ray_2_vs_local_2'):
         if key in figures:
             print(f'  {key}: {figures[key]:.3f}')
     if 'driver_write_per_try_s' in figures:

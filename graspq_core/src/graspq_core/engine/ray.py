@@ -78,7 +78,7 @@ def _check_reachable(address, timeout=5.0):
 def connect(address=None, num_cpus=None):
     """Connect this process to Ray once (later engines reuse the connection).
 
-    An address of 'local' starts a Ray instance on this machine (``num_cpus`` CPUs, default all;
+    An address of 'local' starts a Ray instance on this machine (every core, or ``num_cpus``;
     its services listen on the loopback interface only when Ray was not imported before); 'auto'
     joins the cluster of ``$RAY_ADDRESS`` or of ``ray start`` on this machine; HOST:PORT or
     ray://HOST:PORT joins that cluster. Already connected (e.g. by a test), nothing is done.
@@ -96,7 +96,7 @@ def connect(address=None, num_cpus=None):
         _check_reachable(address)
     kwargs = {'include_dashboard': False, 'log_to_driver': False, 'configure_logging': False}
     if address == LOCAL:
-        kwargs.update(num_cpus=num_cpus or os.cpu_count() or 1,
+        kwargs.update(num_cpus=max(int(num_cpus or 0), os.cpu_count() or 1),
                       object_store_memory=LOCAL_OBJECT_STORE)
     try:
         ray.init(address=address, **kwargs)

@@ -17,6 +17,9 @@ command's ``--json`` summary:
 ``idle_share``
     1 - work / (workers x wall): everything else, i.e. start-up, the tail of a batch where some
     workers have nothing left, the driver's own stalls.
+``cpu_share``
+    the workers' CPU time over their work time: below 1 when other processes share the cores
+    (or a task waits on I/O), so that figures taken on a busy machine can be read.
 ``per_worker``
     tasks, work units (e.g. ``tries`` with ``units='tries'``) and their rate per hour of each worker
     over the engine's wall time.
@@ -39,12 +42,12 @@ def worker_label():
 
 
 def timed_call(fn, task):
-    """``(fn(task), (worker label, start, end, work seconds))`` (start / end: this worker's wall
-    clock, work: its monotonic clock)."""
-    start, t0 = time.time(), time.perf_counter()
+    """``(fn(task), (worker label, start, end, work seconds, CPU seconds))`` (start / end: this
+    worker's wall clock, work: its monotonic clock, CPU: its process time)."""
+    start, t0, c0 = time.time(), time.perf_counter(), time.process_time()
     result = fn(task)
     work = time.perf_counter() - t0
-    return result, (worker_label(), start, start + work, work)
+    return result, (worker_label(), start, start + work, work, time.process_time() - c0)
 
 
 @dataclass
@@ -58,6 +61,7 @@ class TaskRecord:
     end: float
     work_s: float
     units: float = 1.0
+    cpu_s: float = 0.0
 
 
 class TaskLog:
@@ -91,11 +95,11 @@ class TaskLog:
             self._batch_start = None
 
     def add(self, batch, info, units=1.0):
-        worker, start, end, work = info
+        worker, start, end, work, cpu = info
         if self.startup_s is None and self.shared_clock and self._batch_start is not None:
             # workers on this machine: the first task's start tells when the pool was up
             self.startup_s = max(0.0, start - self._batch_start[1])
-        self.records.append(TaskRecord(batch, worker, start, end, work, float(units)))
+        self.records.append(TaskRecord(batch, worker, start, end, work, float(units), cpu))
 
     def summary(self, engine='local', jobs=None, units='tasks', batch=None):
         """A JSON-ready dict (see the module docstring); ``batch``: of that batch only."""
@@ -117,12 +121,16 @@ class TaskLog:
         per_worker = []
         for name, rows in sorted(by_worker.items()):
             busy = sum(r.work_s for r in rows)
+            cpu = sum(r.cpu_s for r in rows)
             entry = {'worker': name, 'tasks': len(rows), 'work_s': busy,
-                     'busy_share': busy / wall if wall > 0 else 0.0}
+                     'busy_share': busy / wall if wall > 0 else 0.0,
+                     'cpu_share': cpu / busy if busy > 0 else 0.0}
             entry.update(_rates(units, len(rows), sum(r.units for r in rows), wall))
             per_worker.append(entry)
+        cpu = sum(r.cpu_s for r in records)
         out = {'engine': engine, 'jobs': jobs, 'workers': workers, 'tasks': len(records),
-               'wall_s': wall, 'work_s': work, 'work_per_task_s': per_task,
+               'wall_s': wall, 'work_s': work, 'work_per_task_s': per_task, 'cpu_s': cpu,
+               'cpu_share': cpu / work if work > 0 else 0.0,
                'overhead_per_task_s': overhead,
                'overhead_share': overhead / per_task if per_task > 0 else 0.0,
                'idle_share': (1.0 - work / (workers * wall)) if workers and wall > 0 else 0.0,
