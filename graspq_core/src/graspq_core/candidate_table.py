@@ -120,7 +120,8 @@ def generate_table(object_spec, hand_name, out_dir, max_candidates=1000, seed=0,
     Returns
     -------
     dict summary: path, generated, skipped (already in the table), closed, in_collision,
-    no_contact, with_contact, force_closure, elapsed_s
+    no_contact, with_contact, force_closure, elapsed_s, engine (per-worker closures/h and
+    overhead, :meth:`graspq_core.engine.stats.TaskLog.summary`)
     """
     from graspq_core.candidates import CandidateParams, generate_candidates
     from graspq_core.hands import load_hand
@@ -145,19 +146,20 @@ def generate_table(object_spec, hand_name, out_dir, max_candidates=1000, seed=0,
             writer.writeheader()
         bar = engine_progress(len(todo), f'{obj.id} x {hand.name}', 'cand', progress)
         with make_engine(engine, jobs, address, _init_worker, (obj, hand)) as pool:
-            for rows in pool.map(_close_chunk, chunks):
+            for rows in pool.map(_close_chunk, chunks, weight=len):
                 for row in rows:
                     writer.writerow(row)
                     counts[row['status']] += 1
                     force_closure += int(row['force_closure'])
                 f.flush()  # resumable: every finished chunk is on disk
                 bar.update(len(rows))
+            engine_summary = pool.summary('closures')
         bar.close()
     return {'path': path, 'object': obj.id, 'hand': hand.name, 'generated': len(candidates),
             'skipped': len(candidates) - len(todo), 'closed': len(todo),
             'in_collision': counts['in_collision'], 'no_contact': counts['no_contact'],
             'with_contact': counts['ok'], 'force_closure': force_closure,
-            'elapsed_s': round(time.perf_counter() - start, 3)}
+            'elapsed_s': round(time.perf_counter() - start, 3), 'engine': engine_summary}
 
 
 def read_table(path):

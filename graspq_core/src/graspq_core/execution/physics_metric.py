@@ -99,6 +99,7 @@ def annotate(data_dir, n=30, objects=None, seed=0, jobs=None, progress=True, eng
         for group_id, rate, valid, seconds in pool.map(_task, tasks):
             results[group_id] = (rate, valid, seconds)
             bar.update(1)
+        engine_summary = pool.summary()
     # earlier annotations of other objects are kept
     for column, pick in (('physics_success_rate', 0), ('physics_seconds', 2)):
         new = table.group_id.map(lambda g: results[g][pick] if g in results else np.nan)
@@ -108,4 +109,5 @@ def annotate(data_dir, n=30, objects=None, seed=0, jobs=None, progress=True, eng
     os.replace(tmp, path)
     seconds = [r[2] for r in results.values()]
     return {'candidates': len(results), 'n': n, 'table': path,
-            'seconds_per_candidate': float(np.mean(seconds)) if seconds else float('nan')}
+            'seconds_per_candidate': float(np.mean(seconds)) if seconds else float('nan'),
+            'engine': engine_summary}
