@@ -155,7 +155,7 @@ class RayEngine:
         self._args_ref = None
         self._actor_class = None
         self._slots = []          # per slot: dict handle, pid, label, generation, load, alive
-        self._pending = {}        # ObjectRef -> (slot, generation, index, attempt)
+        self._pending = {}        # ObjectRef -> (slot, its generation then, index, task)
 
     def __enter__(self):
         return self
