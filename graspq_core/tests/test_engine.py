@@ -47,7 +47,8 @@ def test_every_fanning_command_takes_the_engine_flags():
                 ['hands', 'benchmark', '--hands', 'barrett', '--objects', 'box', '--out', 'o'],
                 ['hands', 'sweep', '--hand', 'barrett', '--param', 'a=1', '--objects', 'box',
                  '--out', 'o'],
-                ['analyze', 'sensitivity', '--object', 'box', '--hand', 'barrett', '--out', 'o']]
+                ['analyze', 'sensitivity', '--object', 'box', '--hand', 'barrett', '--out', 'o'],
+                ['tables', 'build', '--object', 'box', '--hand', 'barrett']]
     for argv in commands:
         args = parser.parse_args(argv + ['--engine', 'ray', '--address', 'h:1', '--jobs', '2'])
         assert engine_choice(args) == EngineChoice('ray', 'h:1') and args.jobs == 2, argv

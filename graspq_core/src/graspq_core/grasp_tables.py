@@ -29,7 +29,7 @@ import numpy as np
 
 from graspq_core.caching import BoundedCache
 from graspq_core.constants import METRIC_NAMES
-from graspq_core.engine import LocalEngine, default_jobs
+from graspq_core.engine import as_choice, default_jobs, make_engine
 from graspq_core.errors import InputError
 
 #: Bump when the file layout changes.
@@ -183,11 +183,12 @@ def _close_chunk(candidates):
     return [close_candidate(_WORKER['object'], _WORKER['hand'], c) for c in candidates]
 
 
-def close_many(obj, hand, candidates, jobs=None, client=None):
-    """Close candidates on ``jobs`` worker processes (default all cores).
+def close_many(obj, hand, candidates, jobs=None, client=None, engine=None):
+    """Close candidates on ``jobs`` worker processes (default all cores), or on a Ray cluster
+    (``engine``, see :func:`graspq_core.engine.make_engine`).
 
     A batch smaller than :data:`PARALLEL_MIN`, or one job, runs in this process (on ``client``).
-    The workers of the last two (object, hand, jobs) stay up for the next call.
+    The workers of the last two (object, hand, jobs, engine) stay up for the next call.
 
     Returns
     -------
@@ -195,14 +196,17 @@ def close_many(obj, hand, candidates, jobs=None, client=None):
     """
     from graspq_core.closure import close_candidate
     from graspq_core.objects.cache import mesh_key
-    jobs = default_jobs(jobs)
-    if jobs == 1 or len(candidates) < PARALLEL_MIN:
-        return [close_candidate(obj, hand, c, client=client) for c in candidates]
+    choice = as_choice(engine)
+    if choice.name == 'local':
+        jobs = default_jobs(jobs)
+        if jobs == 1 or len(candidates) < PARALLEL_MIN:
+            return [close_candidate(obj, hand, c, client=client) for c in candidates]
     obj.collision  # build (or read) the collision geometry once, before the workers need it
-    key = (mesh_key(obj.mesh), obj.id, hand_digest(hand), str(hand.urdf_path.parent), jobs)
+    key = (mesh_key(obj.mesh), obj.id, hand_digest(hand), str(hand.urdf_path.parent), jobs,
+           choice)
     with _LOCK:
-        engine = _ENGINES.get(key, lambda: LocalEngine(jobs, _init_worker,
-                                                        (obj, str(hand.urdf_path.parent))))
+        engine = _ENGINES.get(key, lambda: make_engine(choice, jobs, initializer=_init_worker,
+                                                       initargs=(obj, hand)))
     chunks = [candidates[i:i + CHUNK] for i in range(0, len(candidates), CHUNK)]
     out = []
     for results in engine.map(_close_chunk, chunks):
@@ -216,7 +220,7 @@ def shutdown():
         _ENGINES.clear()
 
 
-def closures(table, obj, hand, candidates, jobs=None, client=None, save=True):
+def closures(table, obj, hand, candidates, jobs=None, client=None, save=True, engine=None):
     """The closures of ``candidates`` from ``table``, closing (and adding) the missing ones.
 
     Returns
@@ -226,15 +230,16 @@ def closures(table, obj, hand, candidates, jobs=None, client=None, save=True):
     with table.lock:
         todo = table.missing(candidates)
         if todo:
-            for c, r in zip(todo, close_many(obj, hand, todo, jobs, client)):
+            for c, r in zip(todo, close_many(obj, hand, todo, jobs, client, engine)):
                 table.results[c.id] = r
             if save:
                 table.save()
         return [table.results[c.id] for c in candidates]
 
 
-def build(obj, hand, params, seed=0, jobs=None):
-    """Close every candidate of a table (``graspq tables build``).
+def build(obj, hand, params, seed=0, jobs=None, engine=None):
+    """Close every candidate of a table (``graspq tables build``; ``engine``: see
+    :func:`graspq_core.engine.make_engine`).
 
     Returns
     -------
@@ -242,7 +247,7 @@ def build(obj, hand, params, seed=0, jobs=None):
     """
     table = load_table(obj, hand, params, seed)
     todo = len(table.missing(table.candidates))
-    closures(table, obj, hand, table.candidates, jobs)
+    closures(table, obj, hand, table.candidates, jobs, engine=engine)
     if not todo and not table.path.exists():
         table.save()
     statuses = {}

@@ -3,6 +3,7 @@
 import json
 import time
 
+from graspq_core.engine import add_engine_arguments, engine_choice
 from graspq_core.errors import InputError
 
 
@@ -24,7 +25,8 @@ def _build(args):
         for hand_name in args.hand:
             hand = load_hand(hand_name)
             start = time.perf_counter()
-            row = grasp_tables.build(obj, hand, _params(args), args.seed, args.jobs)
+            row = grasp_tables.build(obj, hand, _params(args), args.seed, args.jobs,
+                                     engine=engine_choice(args))
             row['seconds'] = round(time.perf_counter() - start, 3)
             rows.append(row)
             if not args.json:
@@ -57,7 +59,7 @@ def register(subparsers):
     b.add_argument('--candidates', type=int, default=200,
                    help='candidates per table (RankGrasps max_candidates; default 200)')
     b.add_argument('--seed', type=int, default=0)
-    b.add_argument('--jobs', type=int, default=None, help='worker processes (default: all cores)')
+    add_engine_arguments(b)
     b.add_argument('--json', action='store_true')
     b.set_defaults(func=_build)
     p.set_defaults(func=lambda args: p.print_help() or 2)

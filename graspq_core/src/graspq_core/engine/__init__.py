@@ -29,7 +29,7 @@ from graspq_core.errors import InputError
 ENGINES = ('local', 'ray')
 
 __all__ = ['ENGINES', 'EngineChoice', 'EngineUnavailable', 'LocalEngine', 'add_engine_arguments',
-           'default_jobs', 'engine_choice', 'make_engine', 'progress', 'summary_line']
+           'as_choice', 'default_jobs', 'engine_choice', 'make_engine', 'progress', 'summary_line']
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,8 @@ from pathlib import Path
 
 #: a hand folder larger than this is not shipped (bytes)
 MAX_HAND_BYTES = 64 * 1024 ** 2
-_OBJECT_PATHS = ('collision_path', 'convex_parts_path')
+#: an ObjectModel's cached values that name files of the driver's cache (rebuilt on the worker)
+_OBJECT_PATHS = ('collision_path', 'convex_parts_path', 'collision')
 
 
 def hand_files(folder):
