@@ -210,7 +210,7 @@ def _execute(suite, goal, feedback=None, cancel_when=None, timeout=600):
 
 def _top_down_goal(min_tries=3, max_tries=3):
     from graspq_core.execution.handmade import top_down_candidate
-    from graspq_core.execution.world import World
+    from graspq_core.simulation.world import World
     from graspq_core.objects import load_object
     from graspq_nodes.conversions import candidate_to_msg
     world = World.create(load_object(OBJECT, variant='light'), HAND)

@@ -22,7 +22,7 @@ def measure(seconds=10.0, hand='barrett', object_id='box', record_stream=True, s
     from graspq_core.execution.arm import ArmKinematics
     from graspq_core.execution.handmade import top_down_candidate, upright_orientation
     from graspq_core.execution.protocol import run_try
-    from graspq_core.execution.world import World
+    from graspq_core.simulation.world import World
     from graspq_core.objects import load_object
 
     t0 = time.perf_counter()

@@ -285,7 +285,7 @@ def _num(v):
 def run(args):
     from graspq_core.analysis.variability import THESIS_TABLE_4_3
     from graspq_core.constants import METRIC_NAMES
-    from graspq_core.execution.config import load_config
+    from graspq_core.simulation.config import load_config
     start = time.perf_counter()
     objects = _objects(args.objects)
     hands = [h.strip() for h in args.hands.split(',') if h.strip()]

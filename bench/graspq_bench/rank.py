@@ -64,7 +64,7 @@ def run(args):
             ros.append(time.perf_counter() - t)
             assert r.success, r.message
         # the pose the ranker used: the tracked one; the in-process run uses the true resting pose
-        from graspq_core.execution.world import World
+        from graspq_core.simulation.world import World
         from graspq_core.objects import load_object
         from graspq_core.types import Pose
         world = World.create(load_object(args.object, variant='light'), args.hand)

@@ -86,7 +86,7 @@ def test_reachable_only_keeps_grasps_the_executor_can_start(pipeline, predictor)
         assert feasible(checker.world, checker.kin, g.reach.grasp, g.candidate.preshape,
                         closed=g.candidate.closed_joints, lift=checker.lift)[0] == 'ok'
     # the model sees where gravity points in the object frame and the object's mass
-    from graspq_core.execution.world import gravity_in_object
+    from graspq_core.simulation.world import gravity_in_object
     assert np.allclose([full.context[f'gravity_{a}'] for a in 'xyz'],
                        gravity_in_object(pose.matrix()))
     assert full.context['object_mass'] == pytest.approx(pipeline.object('box').mass)

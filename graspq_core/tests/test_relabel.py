@@ -12,7 +12,7 @@ from graspq_core.errors import InputError
 from graspq_core.execution.arm import ArmKinematics
 from graspq_core.execution.handmade import top_down_candidate
 from graspq_core.execution.protocol import run_try
-from graspq_core.execution.world import World
+from graspq_core.simulation.world import World
 from graspq_core.objects import load_object
 from graspq_core.relabel import recompute_metrics, relabel_bag
 

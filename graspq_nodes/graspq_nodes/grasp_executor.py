@@ -104,7 +104,7 @@ class GraspExecutor(Node):
     # --- simulation -----------------------------------------------------------------------------
     def _world(self, object_id, hand, variant):
         from graspq_core.execution.arm import ArmKinematics
-        from graspq_core.execution.world import World
+        from graspq_core.simulation.world import World
         from graspq_core.objects import load_object
         key = (object_id, hand, variant)
         if self._sim is None or self._sim[0] != key:

@@ -19,7 +19,7 @@ from graspq_core.engine import make_engine
 from graspq_core.engine import progress as engine_progress
 from graspq_core.errors import InputError
 
-COLUMNS = (['candidate_id', 'object_id', 'hand', 'status', 'n_contacts',
+COLUMNS = (['candidate_id', 'object_id', 'hand', 'orientation_id', 'status', 'n_contacts',
             'pose_x', 'pose_y', 'pose_z', 'pose_qx', 'pose_qy', 'pose_qz', 'pose_qw',
             'preshape_index', 'alpha', 'standoff', 'roll']
            + list(METRIC_NAMES) + [f'{m}_n' for m in METRIC_NAMES]
@@ -42,7 +42,8 @@ def candidate_row(candidate, result):
     pose = grasp.hand_pose if grasp is not None else candidate.pose
     approach = candidate.approach or {}
     row = {'candidate_id': candidate.id, 'object_id': candidate.object_id,
-           'hand': candidate.hand, 'status': result.status,
+           'hand': candidate.hand, 'orientation_id': int(result.info.get('orientation_id', 0)),
+           'status': result.status,
            'n_contacts': len(grasp.contacts) if grasp is not None else 0,
            'preshape_index': candidate.preshape_index,
            'alpha': _num(approach.get('alpha', math.nan)),
@@ -69,6 +70,11 @@ def candidate_row(candidate, result):
     return row
 
 
+def table_name(orientation_id=0):
+    """The file name of the candidate table of a resting pose."""
+    return 'candidates.csv' if int(orientation_id) == 0 else f'candidates_o{int(orientation_id)}.csv'
+
+
 def done_ids(path):
     """Candidate ids already in a table (empty when the file does not exist)."""
     if not os.path.isfile(path):
@@ -85,24 +91,30 @@ def done_ids(path):
 _WORKER = {}
 
 
-def _init_worker(obj, hand):
+def _init_worker(obj, hand, orientation_id=0):
     from graspq_core.hands import load_hand
     _WORKER['object'] = obj
     _WORKER['hand'] = load_hand(hand)
+    _WORKER['orientation_id'] = int(orientation_id)
 
 
 def _close_chunk(candidates):
     from graspq_core.closure import close_candidate
     rows = []
     for cand in candidates:
-        result = close_candidate(_WORKER['object'], _WORKER['hand'], cand)
+        result = close_candidate(_WORKER['object'], _WORKER['hand'], cand,
+                                 _WORKER['orientation_id'])
         rows.append(candidate_row(cand, result))
     return rows
 
 
 def generate_table(object_spec, hand_name, out_dir, max_candidates=1000, seed=0, jobs=None,
-                   params=None, progress=True, chunk_size=8, engine=None, address=None):
+                   params=None, progress=True, chunk_size=8, engine=None, address=None,
+                   orientation_id=0):
     """Generate, close and evaluate candidates into ``out_dir/candidates.csv``.
+
+    The object rests on the table in stable pose ``orientation_id`` (:mod:`graspq_core.closure`);
+    a table closed in another pose is written as ``candidates_o<K>.csv``.
 
     Parameters
     ----------
@@ -116,6 +128,7 @@ def generate_table(object_spec, hand_name, out_dir, max_candidates=1000, seed=0,
     params : CandidateParams or None (Table 4.2 defaults with ``max_candidates``)
     progress : bool, tqdm bar on stderr
     chunk_size : int, candidates per task
+    orientation_id : int, the stable pose the object rests in (0: the most probable)
 
     Returns
     -------
@@ -133,7 +146,7 @@ def generate_table(object_spec, hand_name, out_dir, max_candidates=1000, seed=0,
     params = params or CandidateParams(max_candidates=max_candidates)
     candidates = generate_candidates(obj, hand, params, seed=seed)
     os.makedirs(out_dir, exist_ok=True)
-    path = os.path.join(str(out_dir), 'candidates.csv')
+    path = os.path.join(str(out_dir), table_name(orientation_id))
     done = done_ids(path)
     todo = [c for c in candidates if c.id not in done]
     counts = {'ok': 0, 'in_collision': 0, 'no_contact': 0}
@@ -145,7 +158,8 @@ def generate_table(object_spec, hand_name, out_dir, max_candidates=1000, seed=0,
         if new_file:
             writer.writeheader()
         bar = engine_progress(len(todo), f'{obj.id} x {hand.name}', 'cand', progress)
-        with make_engine(engine, jobs, address, _init_worker, (obj, hand)) as pool:
+        with make_engine(engine, jobs, address, _init_worker,
+                         (obj, hand, orientation_id)) as pool:
             for rows in pool.map(_close_chunk, chunks, weight=len):
                 for row in rows:
                     writer.writerow(row)
@@ -155,7 +169,8 @@ def generate_table(object_spec, hand_name, out_dir, max_candidates=1000, seed=0,
                 bar.update(len(rows))
             engine_summary = pool.summary('closures')
         bar.close()
-    return {'path': path, 'object': obj.id, 'hand': hand.name, 'generated': len(candidates),
+    return {'path': path, 'object': obj.id, 'hand': hand.name, 'orientation_id': int(orientation_id),
+            'generated': len(candidates),
             'skipped': len(candidates) - len(todo), 'closed': len(todo),
             'in_collision': counts['in_collision'], 'no_contact': counts['no_contact'],
             'with_contact': counts['ok'], 'force_closure': force_closure,

@@ -1,17 +1,20 @@
 """Grasp tables: the closures of an object and a hand, computed once and kept on disk.
 
-Closures are in the object frame and do not depend on where the object stands, so the ranking
-does not close a candidate twice: a table holds, for one (object mesh, hand, generator settings),
-the generated candidates and the closure (grasp and metrics) of every candidate closed so far. A
-RankGrasps call takes its candidates from the table, closes only those it needs that the table
-lacks (on all cores, :func:`close_many`), adds them, and filters (support, reachability) and
-predicts as before. ``graspq tables build`` closes every candidate ahead of time.
+A closure is in the object frame and depends on which of its stable poses the object rests in
+(the gravity direction and the table under it), not on where on the table it stands, so the
+ranking does not close a candidate twice: a table holds, for one (object mesh and mass, hand,
+generator settings), the generated candidates and the closure (grasp and metrics) of every
+(candidate, resting pose) closed so far. A RankGrasps call takes its candidates from the table,
+closes only those it needs that the table lacks (on all cores, :func:`close_many`), adds them,
+and filters (support, reachability) and predicts as before. ``graspq tables build`` closes every
+candidate ahead of time.
 
-Key (:func:`table_key`): the mesh hash and object id (candidate ids carry the id), the collision
-settings, a digest of the hand's files (hand.yaml, hand.urdf), the candidate parameters and seed,
-the closure settings, and a digest of the source of the code that makes a closure (closure/,
-hands/, metrics/, candidates.py, objects/collision.py); a change in any of them gives another
-key, so a stale table is never read. Tables live in ``cache_dir()/tables/<key>.npz`` (numpy
+Key (:func:`table_key`): the mesh hash, object id (candidate ids carry the id) and mass, the
+collision settings, a digest of the hand's files (hand.yaml, hand.urdf), the candidate parameters
+and seed, the simulation settings (:func:`graspq_core.simulation.config.load_config`), and a
+digest of the source of the code that makes a closure (closure/, simulation/, hands/, metrics/,
+candidates.py, objects/collision.py); a change in any of them gives another key, so a stale
+table is never read. Tables live in ``cache_dir()/tables/<key>.npz`` (numpy
 arrays only, no pickle), written atomically; the last few are also kept in memory.
 docs/objects-and-candidates.md, "Grasp tables".
 """
@@ -33,12 +36,12 @@ from graspq_core.engine import as_choice, default_jobs, make_engine
 from graspq_core.errors import InputError
 
 #: Bump when the file layout changes.
-FORMAT = 1
+FORMAT = 2
 #: Fewer missing candidates than this are closed in the calling process (a pool costs ~1 s).
 PARALLEL_MIN = 24
 #: Candidates per pool task.
 CHUNK = 8
-_CODE = ('closure', 'hands', 'metrics', 'candidates.py', 'objects/collision.py')
+_CODE = ('closure', 'simulation', 'hands', 'metrics', 'candidates.py', 'objects/collision.py')
 _TABLES = BoundedCache(16)          # key -> GraspTable
 _ENGINES = BoundedCache(2, on_evict=lambda engine: engine.close())
 _LOCK = threading.Lock()
@@ -88,15 +91,16 @@ def table_key(obj, hand, params, seed):
     -------
     str, 16 hex digits
     """
-    from graspq_core.closure import default_settings
     from graspq_core.objects.cache import mesh_key
     from graspq_core.objects.collision import DEFAULT_SETTINGS
+    from graspq_core.simulation.config import load_config
     collision = obj.collision_settings or DEFAULT_SETTINGS
     text = json.dumps({
         'format': FORMAT, 'mesh': mesh_key(obj.mesh), 'object_id': obj.id,
-        'collision': collision.key(), 'hand': hand_digest(hand),
+        'mass': round(float(obj.mass), 9), 'collision': collision.key(),
+        'hand': hand_digest(hand),
         'params': {k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(params).items()},
-        'seed': int(seed), 'closure': asdict(default_settings()), 'code': code_digest()},
+        'seed': int(seed), 'simulation': load_config(), 'code': code_digest()},
         sort_keys=True, default=float)
     return hashlib.sha1(text.encode()).hexdigest()[:16]
 
@@ -108,7 +112,7 @@ class GraspTable:
     ----------
     key : str
     candidates : list of candidates.Candidate, as generated
-    results : dict candidate id -> closure.ClosureResult
+    results : dict (candidate id, resting pose index) -> closure.ClosureResult
     """
 
     def __init__(self, key, candidates, results=None):
@@ -121,9 +125,9 @@ class GraspTable:
     def path(self):
         return tables_dir() / f'{self.key}.npz'
 
-    def missing(self, candidates):
-        """The candidates (of ``candidates``) not closed yet."""
-        return [c for c in candidates if c.id not in self.results]
+    def missing(self, candidates, orientation_id=0):
+        """The candidates (of ``candidates``) not closed yet in resting pose ``orientation_id``."""
+        return [c for c in candidates if (c.id, int(orientation_id)) not in self.results]
 
     def save(self):
         """Write the table (atomically) to :attr:`path`."""
@@ -178,17 +182,20 @@ def _init_worker(obj, hand_ref):
     _WORKER['hand'] = load_hand(hand_ref)
 
 
-def _close_chunk(candidates):
+def _close_chunk(task):
     from graspq_core.closure import close_candidate
-    return [close_candidate(_WORKER['object'], _WORKER['hand'], c) for c in candidates]
+    candidates, orientation_id = task
+    return [close_candidate(_WORKER['object'], _WORKER['hand'], c, orientation_id)
+            for c in candidates]
 
 
-def close_many(obj, hand, candidates, jobs=None, client=None, engine=None):
+def close_many(obj, hand, candidates, orientation_id=0, jobs=None, engine=None):
     """Close candidates on ``jobs`` worker processes (default all cores), or on a Ray cluster
-    (``engine``, see :func:`graspq_core.engine.make_engine`).
+    (``engine``, see :func:`graspq_core.engine.make_engine`), the object resting in stable pose
+    ``orientation_id``.
 
-    A batch smaller than :data:`PARALLEL_MIN`, or one job, runs in this process (on ``client``).
-    The workers of the last two (object, hand, jobs, engine) stay up for the next call.
+    A batch smaller than :data:`PARALLEL_MIN`, or one job, runs in this process. The workers of
+    the last two (object, hand, jobs, engine) stay up for the next call.
 
     Returns
     -------
@@ -200,14 +207,15 @@ def close_many(obj, hand, candidates, jobs=None, client=None, engine=None):
     if choice.name == 'local':
         jobs = default_jobs(jobs)
         if jobs == 1 or len(candidates) < PARALLEL_MIN:
-            return [close_candidate(obj, hand, c, client=client) for c in candidates]
+            return [close_candidate(obj, hand, c, orientation_id) for c in candidates]
     obj.collision  # build (or read) the collision geometry once, before the workers need it
     key = (mesh_key(obj.mesh), obj.id, hand_digest(hand), str(hand.urdf_path.parent), jobs,
            choice)
     with _LOCK:
         engine = _ENGINES.get(key, lambda: make_engine(choice, jobs, initializer=_init_worker,
                                                        initargs=(obj, hand)))
-    chunks = [candidates[i:i + CHUNK] for i in range(0, len(candidates), CHUNK)]
+    chunks = [(candidates[i:i + CHUNK], int(orientation_id))
+              for i in range(0, len(candidates), CHUNK)]
     out = []
     for results in engine.map(_close_chunk, chunks):
         out.extend(results)
@@ -220,34 +228,38 @@ def shutdown():
         _ENGINES.clear()
 
 
-def closures(table, obj, hand, candidates, jobs=None, client=None, save=True, engine=None):
-    """The closures of ``candidates`` from ``table``, closing (and adding) the missing ones.
+def closures(table, obj, hand, candidates, orientation_id=0, jobs=None, save=True, engine=None):
+    """The closures of ``candidates`` in resting pose ``orientation_id`` from ``table``, closing
+    (and adding) the missing ones.
 
     Returns
     -------
     list of closure.ClosureResult (the table's own objects: copy before changing them)
     """
+    o = int(orientation_id)
     with table.lock:
-        todo = table.missing(candidates)
+        todo = table.missing(candidates, o)
         if todo:
-            for c, r in zip(todo, close_many(obj, hand, todo, jobs, client, engine)):
-                table.results[c.id] = r
+            for c, r in zip(todo, close_many(obj, hand, todo, o, jobs, engine)):
+                table.results[(c.id, o)] = r
             if save:
                 table.save()
-        return [table.results[c.id] for c in candidates]
+        return [table.results[(c.id, o)] for c in candidates]
 
 
-def build(obj, hand, params, seed=0, jobs=None, engine=None):
-    """Close every candidate of a table (``graspq tables build``; ``engine``: see
-    :func:`graspq_core.engine.make_engine`).
+def build(obj, hand, params, seed=0, jobs=None, engine=None, orientation_ids=(0,)):
+    """Close every candidate of a table in the given resting poses (``graspq tables build``;
+    ``engine``: see :func:`graspq_core.engine.make_engine`).
 
     Returns
     -------
     dict: key, path, candidates, closed (now), statuses (counts over the table)
     """
     table = load_table(obj, hand, params, seed)
-    todo = len(table.missing(table.candidates))
-    closures(table, obj, hand, table.candidates, jobs, engine=engine)
+    todo = 0
+    for o in orientation_ids:
+        todo += len(table.missing(table.candidates, o))
+        closures(table, obj, hand, table.candidates, o, jobs, engine=engine)
     if not todo and not table.path.exists():
         table.save()
     statuses = {}
@@ -262,8 +274,9 @@ _INFO_ARRAYS = ('targets', 'forces', 'driving')
 
 
 def _json_info(info):
+    # the pybullet client that closed it means nothing once stored
     return json.dumps({k: (v.tolist() if isinstance(v, np.ndarray) else v)
-                       for k, v in (info or {}).items()}, default=float)
+                       for k, v in (info or {}).items() if k != 'client'}, default=float)
 
 
 def _pack(candidates, results):
@@ -280,8 +293,11 @@ def _pack(candidates, results):
                                          dtype=float).reshape(n, 3)
     for name in ('alpha', 'standoff', 'roll'):
         a[f'approach_{name}'] = np.array([c.approach[name] for c in candidates], dtype=float)
-    done = [(i, results[c.id]) for i, c in enumerate(candidates) if c.id in results]
-    a['closed'] = np.array([i for i, _ in done], dtype=int)
+    index = {c.id: i for i, c in enumerate(candidates)}
+    done = [(index[cid], o, r) for (cid, o), r in sorted(results.items()) if cid in index]
+    a['closed'] = np.array([i for i, _, _ in done], dtype=int)
+    a['orientation'] = np.array([o for _, o, _ in done], dtype=int)
+    done = [(i, r) for i, _, r in done]
     a['status'] = np.array([r.status for _, r in done], dtype=str).reshape(-1)
     a['steps'] = np.array([r.steps for _, r in done], dtype=int)
     a['info'] = np.array([_json_info(r.info) for _, r in done], dtype=str).reshape(-1)
@@ -368,13 +384,14 @@ def _unpack(a, obj, hand):
             int(a['m_n_contacts'][g]), str(a['m_error'][g]) or None)
     results = {}
     statuses, steps, infos = a['status'].tolist(), a['steps'].tolist(), a['info'].tolist()
+    orientations = a['orientation'].tolist()
     for k, i in enumerate(a['closed'].tolist()):
         info = json.loads(infos[k])
         for name in _INFO_ARRAYS:
             if name in info:
                 info[name] = np.asarray(info[name])
-        results[candidates[i].id] = ClosureResult(statuses[k], grasps.get(k), metrics.get(k),
-                                                  int(steps[k]), info)
+        results[(candidates[i].id, int(orientations[k]))] = ClosureResult(
+            statuses[k], grasps.get(k), metrics.get(k), int(steps[k]), info)
     return candidates, results
 
 

@@ -70,14 +70,6 @@ class GraspPipeline:
                 self._hands[name] = load_hand(name)
             return self._hands[name]
 
-    def _client(self):
-        client = getattr(self._local, 'client', None)
-        if client is None or not pb.isConnected(client):
-            client = pb.connect(pb.DIRECT)
-            self._local.client = client
-            self._local.bodies = {}   # bodies of an earlier client are gone
-        return client
-
     # --- stages ---------------------------------------------------------------------------------
     def generate(self, object_id, hand, max_candidates=0, seed=0, object_pose=None,
                  clearance=0.01):
@@ -117,11 +109,10 @@ class GraspPipeline:
         The support is the horizontal plane through the object's lowest point in
         ``object_pose.frame_id``; each hand link's bounding box must stay ``clearance`` above it.
         """
-        from graspq_core.closure import get_scene
-        client = self._client()
-        # the closure scene's own hand body: a body added behind the scene's back would break
-        # the saved state it restores before every closing
-        body = get_scene(client).hand(hand)
+        from graspq_core.closure import closure_world
+        # the closure world's own hand: every closing restores the world's saved state first
+        closure = closure_world(obj, hand)
+        body, client = closure.mhand, closure.client
         world = object_pose.matrix()
         vertices = np.asarray(obj.mesh.vertices, float)
         support = float((vertices @ world[:3, :3].T + world[:3, 3])[:, 2].min()) + clearance
@@ -150,29 +141,30 @@ class GraspPipeline:
         return table_for(self.object(object_id), self.hand(hand), max_candidates, seed,
                          self.candidate_params)
 
-    def closures(self, object_id, hand, candidates, max_candidates=0, seed=0):
-        """Closures of the table's ``candidates``: stored ones reused, missing ones closed on
-        all cores and stored (:func:`graspq_core.grasp_tables.closures`); without tables,
-        :meth:`evaluate`. Returns list[closure.ClosureResult] (copies)."""
+    def closures(self, object_id, hand, candidates, max_candidates=0, seed=0, orientation_id=0):
+        """Closures of the table's ``candidates`` in resting pose ``orientation_id``: stored ones
+        reused, missing ones closed on all cores and stored
+        (:func:`graspq_core.grasp_tables.closures`); without tables, :meth:`evaluate`. Returns
+        list[closure.ClosureResult] (copies)."""
         from dataclasses import replace
         from graspq_core.grasp_tables import closures
         if not self.tables:
-            return self.evaluate(object_id, candidates)
+            return self.evaluate(object_id, candidates, orientation_id=orientation_id)
         table = self.table(object_id, hand, max_candidates, seed)
-        found = closures(table, self.object(object_id), self.hand(hand), candidates, self.jobs,
-                         self._client())
+        found = closures(table, self.object(object_id), self.hand(hand), candidates,
+                         orientation_id, self.jobs)
         return [replace(r, info=dict(r.info)) for r in found]
 
-    def evaluate(self, object_id, candidates, friction=0.0):
-        """Close each candidate's hand on the fixed object. Returns list[closure.ClosureResult]."""
+    def evaluate(self, object_id, candidates, friction=0.0, orientation_id=0):
+        """Close each candidate's hand on the object resting in stable pose ``orientation_id``
+        (:func:`graspq_core.closure.close_candidate`). Returns list[closure.ClosureResult]."""
         from graspq_core.closure import ClosureResult, close_candidate
         obj = self.object(object_id)
-        client = self._client()
         results = []
         for candidate in candidates:
             try:
                 hand = self.hand(candidate.hand)
-                result = close_candidate(obj, hand, candidate, client=client)
+                result = close_candidate(obj, hand, candidate, orientation_id)
                 if friction and result.status == 'ok':
                     evaluated = evaluate_contacts(obj, hand, result.grasp.contacts,
                                                   result.grasp.joints, friction)
@@ -200,6 +192,14 @@ class GraspPipeline:
                         'p_futile': probs.get('FUTILE', math.nan),
                         'success_probability': p['success_probability']})
         return out
+
+    def resting_pose_of(self, object_id, object_pose):
+        """The index of the stable pose nearest the object's orientation in ``object_pose``
+        (types.Pose or None: the most probable one, 0): the resting pose its closures use."""
+        from graspq_core.simulation.world import nearest_stable_pose
+        if object_pose is None:
+            return 0
+        return nearest_stable_pose(self.object(object_id), object_pose.matrix())[0]
 
     def reachability(self, object_id, hand, variant=None):
         """This thread's :class:`~graspq_core.execution.reachability.ReachabilityChecker` of an
@@ -254,7 +254,9 @@ class GraspPipeline:
         candidates, below = self.generate_counted(object_id, hand, max_candidates, seed,
                                                   object_pose)
         dropped = Counter({'below_support': below} if below else {})
-        closures = self.closures(object_id, hand, candidates, max_candidates, seed)
+        orientation_id = self.resting_pose_of(object_id, object_pose)
+        closures = self.closures(object_id, hand, candidates, max_candidates, seed,
+                                 orientation_id)
         usable = []
         for c, r in zip(candidates, closures):
             if r.status != 'ok' or r.metrics is None:
@@ -279,8 +281,6 @@ class GraspPipeline:
             c, r = usable[i]
             reach = None
             if object_pose is not None and reachable_only:
-                c.closed_joints = dict(zip(r.grasp.joint_names,
-                                           map(float, r.grasp.joint_positions)))
                 reach = self.reachability(object_id, hand).check(c, object_pose.matrix())
                 if reach.reason != 'ok':
                     dropped[reach.reason] += 1
@@ -295,7 +295,7 @@ def ranking_context(obj, object_pose=None, object_mass=None):
     """The model's context features of a ranking (thesis QMOG): object mass (kg), volume (m^3)
     and the gravity direction in the object frame (from the object pose; straight down the object
     frame's -z when no pose is given)."""
-    from graspq_core.execution.world import gravity_in_object
+    from graspq_core.simulation.world import gravity_in_object
     gravity = (np.array([0.0, 0.0, -1.0]) if object_pose is None
                else gravity_in_object(object_pose.matrix()))
     return {'object_mass': float(obj.mass if object_mass is None else object_mass),

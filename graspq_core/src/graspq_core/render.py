@@ -55,7 +55,7 @@ def render_grasp(result, obj, path, client=None, size=(640, 480), yaw=None, pitc
     result : ClosureResult, the closure just made in ``client`` (its hand is still in place)
     obj : ObjectModel
     path : str, PNG file to write
-    client : int or None, the closure's client (default: the process client)
+    client : int or None, the closure's client (default: the one in ``result.info``)
     size : (width, height) pixels
     yaw, pitch : float or None, degrees; None looks across the approach axis from 25 deg above
     distance : float or None, m, camera to object centre (default: 3 x distance_max)
@@ -68,8 +68,10 @@ def render_grasp(result, obj, path, client=None, size=(640, 480), yaw=None, pitc
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from graspq_core.closure import get_client
-    client = get_client() if client is None else client
+    client = result.info.get('client') if client is None else client
+    if client is None:
+        from graspq_core.errors import InputError
+        raise InputError('render_grasp needs the closure just made (its hand still in place)')
     width, height = size
     view = _camera(result, obj, yaw, pitch, distance)
     proj = pb.computeProjectionMatrixFOV(45, width / height, 0.01, 10.0)

@@ -15,13 +15,13 @@ from graspq_core.learning import default_model_path
 
 def test_two_hands_one_object_end_to_end(tmp_path, tiny_model):
     # enough references and variations that some survive the force-closure filter
-    result = benchmark_hands(['sah', 'barrett'], ['lemon'], tmp_path, candidates=16, jobs=1,
+    result = benchmark_hands(['sah', 'barrett'], ['jar'], tmp_path, candidates=16, jobs=1,
                              model=tiny_model, sensitivity_references=2,
                              sensitivity_variations=6, progress=False)
     summary = result.summary
     assert list(summary.index) == ['sah', 'barrett']
     for hand, row in summary.iterrows():
-        table = pd.read_csv(tmp_path / 'tables' / hand / 'lemon' / 'candidates.csv')
+        table = pd.read_csv(tmp_path / 'tables' / hand / 'jar' / 'candidates.csv')
         assert row['candidates'] == len(table) > 0
         assert row['with_contact'] == int((table['status'] == 'ok').sum())
         assert row['in_collision'] + row['no_contact'] + row['with_contact'] == len(table)

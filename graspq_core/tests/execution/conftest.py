@@ -3,7 +3,7 @@
 import pytest
 
 from graspq_core.execution.arm import ArmKinematics
-from graspq_core.execution.world import World
+from graspq_core.simulation.world import World
 from graspq_core.objects import load_object
 
 

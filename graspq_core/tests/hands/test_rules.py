@@ -87,13 +87,12 @@ def test_unknown_rule_is_rejected():
 
 
 @pytest.mark.parametrize('name', ['barrett', 'sdh', 'parallel_jaw'])
-def test_free_closing_at_the_static_speed_reaches_every_limit(name, client):
+def test_free_closing_reaches_every_limit(name, client):
     # no false stalls: in free space no joint may fall lag_tol behind its target
-    from graspq_core.closure import STATIC_SPEED_SCALE
     hand = load_hand(name)
     hb = HandBody(hand, client)
     q0 = hb.reset(hand.preshapes[0])
     trace = []
-    close_hand(hb, q0, ClosureSettings(speed_scale=STATIC_SPEED_SCALE), trace=trace)
+    close_hand(hb, q0, ClosureSettings(), trace=trace)
     cols = [hand.joint_names.index(n) for n in hand.closing_joints]
     assert np.allclose(trace[-1][0][cols], hb.upper[cols], atol=0.03)

@@ -6,7 +6,7 @@ import pytest
 import trimesh
 
 from graspq_core.candidates import CandidateParams, generate_candidates
-from graspq_core.closure import close_candidate, close_hand, get_scene
+from graspq_core.closure import ClosureSettings, close_candidate, close_hand
 from graspq_core.hands import list_hands, load_hand
 from graspq_core.hands.bullet import HandBody
 from graspq_core.hands.rules import build_motors
@@ -57,12 +57,12 @@ def test_coupled_rule_moves_the_distal_with_the_medial():
     hand = load_hand('sah')
     motors = {m['name']: m for m in build_motors(hand)}
     assert set(motors) == {f'{f}_{k}' for f in FINGERS for k in ('prox', 'med')}
-    scene = get_scene()
-    hb = scene.hand(hand)
-    hb.place((0.0, 0.0, 5.0), (0.0, 0.0, 0.0, 1.0))   # far from anything: a free closing
+    client = pb.connect(pb.DIRECT)
+    hb = HandBody(hand, client)   # alone in its client: a free closing
     q0 = hb.reset(hand.preshapes[0])
     trace = []
-    close_hand(hb, q0, scene.settings, trace)
+    close_hand(hb, q0, ClosureSettings(), trace)
+    pb.disconnect(client)
     q = trace[-1][0]
     med, dist = hb.column('middle_med_joint'), hb.column('middle_dist_joint')
     assert q[med] - q0[med] > 1.0            # the finger closed
@@ -71,14 +71,15 @@ def test_coupled_rule_moves_the_distal_with_the_medial():
     assert q[opp] == pytest.approx(q0[opp], abs=0.02)   # held at its preshape
 
 
-def test_sah_closes_on_a_sphere_with_its_fingers():
-    sphere = make_object(trimesh.creation.icosphere(subdivisions=3, radius=0.04), density=500.0,
-                         id='test_sphere')
+def test_sah_closes_on_a_can_with_its_fingers():
+    # a can standing on the table (a sphere would roll away from the first finger)
+    sphere = make_object(trimesh.creation.cylinder(radius=0.035, height=0.12, sections=32),
+                         density=500.0, id='test_can')
     hand = load_hand('sah')
-    cands = generate_candidates(sphere, hand, CandidateParams(max_candidates=24), seed=0)
+    cands = generate_candidates(sphere, hand, CandidateParams(max_candidates=48), seed=0)
     links, best = set(), 0
     for cand in cands:
-        result = close_candidate(sphere, hand, cand)
+        result = close_candidate(sphere, hand, cand)   # the sphere resting on the table
         if result.status != 'ok':
             continue
         touched = {c.link for c in result.grasp.contacts}

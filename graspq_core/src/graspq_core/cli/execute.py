@@ -87,7 +87,7 @@ def register(subparsers):
     p.add_argument('--seed', type=int, default=0)
     p.add_argument('--bag', help='bag folder (created, or appended to when resuming)')
     p.add_argument('--out', help='folder of tries.csv (default: the bag\'s parent)')
-    p.add_argument('--config', help='YAML file overriding execution/config.yaml')
+    p.add_argument('--config', help='YAML file overriding simulation/config.yaml')
     p.add_argument('--set', help='JSON overrides of the execution settings')
     p.add_argument('--no-stream', action='store_true',
                    help='do not record pose / joint time series in the bag')

@@ -26,7 +26,8 @@ def _build(args):
             hand = load_hand(hand_name)
             start = time.perf_counter()
             row = grasp_tables.build(obj, hand, _params(args), args.seed, args.jobs,
-                                     engine=engine_choice(args))
+                                     engine=engine_choice(args),
+                                     orientation_ids=tuple(args.orientation or (0,)))
             row['seconds'] = round(time.perf_counter() - start, 3)
             rows.append(row)
             if not args.json:
@@ -59,6 +60,8 @@ def register(subparsers):
     b.add_argument('--candidates', type=int, default=200,
                    help='candidates per table (RankGrasps max_candidates; default 200)')
     b.add_argument('--seed', type=int, default=0)
+    b.add_argument('--orientation', type=int, action='append',
+                   help='resting pose index to close in (repeatable; default 0, most probable)')
     add_engine_arguments(b)
     b.add_argument('--json', action='store_true')
     b.set_defaults(func=_build)

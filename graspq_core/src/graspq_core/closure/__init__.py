@@ -1,22 +1,23 @@
-"""Closing a hand on an object in pybullet, and reading its contacts.
+"""Closing a hand on an object in pybullet, and reading its contacts: the one closing model.
 
-* :mod:`.settings` - :class:`ClosureSettings`, :class:`ClosureResult`
-* :mod:`.scene` - the process's pybullet client and the scene of loaded hands and meshes
-* :mod:`.drive` - :func:`close_hand`: the hand's closing rule stepped until every motor stalls
+* :mod:`.settings` - :class:`ClosureSettings` (from the simulation config), :class:`ClosureResult`
+* :mod:`.drive` - :func:`close_hand`: the hand's closing rule stepped until every motor stalls;
+  :func:`keep_squeezing`
 * :mod:`.contacts` - :func:`read_contacts`, the one contact reader; collision and distance queries
-* :mod:`.close` - :func:`close_candidate`: the static closure of a candidate on a fixed object
+* :mod:`.projection` - contacts moved onto the object's original mesh
+* :mod:`.close` - :func:`close_candidate` (the static closure), :func:`close_world_hand` and
+  :func:`read_grasp` (step 5 of the protocol uses them too)
 
-Conventions: docs/hands.md.
+Conventions: docs/hands.md, "Closure".
 """
 
-from graspq_core.closure.close import approach_to_contact, close_candidate
+from graspq_core.closure.close import (approach_to_contact, close_candidate, close_world_hand,
+                                       closure_world, object_frame_joints, read_grasp)
 from graspq_core.closure.contacts import in_collision, read_contacts, signed_distance
-from graspq_core.closure.drive import close_hand
-from graspq_core.closure.scene import Scene, get_client, get_scene, release_scene
-from graspq_core.closure.settings import (STATIC_SPEED_SCALE, STATUSES, ClosureResult,
-                                          ClosureSettings, default_settings)
+from graspq_core.closure.drive import close_hand, keep_squeezing
+from graspq_core.closure.settings import STATUSES, ClosureResult, ClosureSettings
 
-__all__ = ['STATIC_SPEED_SCALE', 'STATUSES', 'ClosureResult', 'ClosureSettings', 'Scene',
-           'approach_to_contact', 'close_candidate', 'close_hand', 'default_settings',
-           'get_client', 'get_scene', 'in_collision', 'read_contacts', 'release_scene',
+__all__ = ['STATUSES', 'ClosureResult', 'ClosureSettings', 'approach_to_contact',
+           'close_candidate', 'close_hand', 'close_world_hand', 'closure_world', 'in_collision',
+           'keep_squeezing', 'object_frame_joints', 'read_contacts', 'read_grasp',
            'signed_distance']

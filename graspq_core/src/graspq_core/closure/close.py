@@ -1,68 +1,139 @@
-"""Static closing of a hand on a fixed object in pybullet: the thesis's "candidate grasp".
+"""The one closing model: a hand closing on an object resting on its support, in pybullet.
 
-The object is a static triangle mesh at the world origin (so world frame = object frame); the hand's
-base is fixed, its joints reset to the preshape; by default it moves along the candidate's approach
-ray until it first touches the object and backs off by the candidate's standoff (OpenRAVE's
-grasper, which made the thesis's candidates; ``ClosureSettings.approach='pose'`` uses the pose as
-given). The fingers are then closed by the hand's rule (:func:`graspq_core.closure.drive.close_hand`)
-with position-controlled, torque-limited motors until every motor stalls or reaches its limit. The
-contacts (:func:`graspq_core.closure.contacts.read_contacts`) give the grasp and its metrics.
-Conventions: docs/hands.md.
+Both the static closure (the candidate grasp the ranker predicts on) and step 5 of the lift
+protocol (the executed grasp) close the same way: the object is a free body of its mass resting on
+the table in one of its stable poses (:meth:`graspq_core.simulation.world.World.restore_rest`),
+the hand is held by its mount constraint, its fingers are closed by the hand's rule
+(:func:`~graspq_core.closure.drive.close_hand`) at the datasheet speed until every motor stalls,
+they keep squeezing (:func:`~graspq_core.closure.drive.keep_squeezing`), and the contacts are
+read by one reader (:func:`read_grasp`). The static closure is that close without the arm and
+without perception or positioning noise: the hand is placed at the candidate pose directly
+(:func:`close_candidate`), in a world without an arm (:func:`closure_world`). Settings: the
+``closure`` section of ``simulation/config.yaml`` (:meth:`ClosureSettings.from_config`).
+Conventions and the choices behind them: docs/hands.md, "Closure".
 """
 
-import numpy as np
-from scipy.spatial.transform import Rotation
+import os
+import threading
 
+import numpy as np
+
+from graspq_core.caching import BoundedCache
 from graspq_core.closure.contacts import in_collision, read_contacts, signed_distance
-from graspq_core.closure.drive import close_hand
+from graspq_core.closure.drive import close_hand, keep_squeezing
 from graspq_core.closure.projection import on_original_surface
-from graspq_core.closure.scene import get_scene
-from graspq_core.closure.settings import ClosureResult
+from graspq_core.closure.settings import ClosureResult, ClosureSettings
 from graspq_core.errors import InputError
 from graspq_core.hands import load_hand
 from graspq_core.metrics.adapters import evaluate_contacts
-from graspq_core.types import Grasp, Pose
+from graspq_core.types import Grasp, Joint, Pose
 
-def _palm_inside(obj, hand, position, quat):
-    # pybullet's concave meshes are hollow shells: a hand wholly inside touches nothing. The
-    # bounded static mesh answers when it is closed (its cost does not grow with the mesh's).
+#: Armless worlds a thread keeps (one pybullet client each), least recently used closed first.
+MAX_WORLDS = 8
+_LOCAL = threading.local()
+
+
+def closure_world(obj, hand, config=None):
+    """This thread's world without an arm for closing ``hand`` on ``obj`` (built once; threads
+    never share a pybullet client).
+
+    Parameters
+    ----------
+    obj : ObjectModel; hand : HandModel or name
+    config : simulation config Section, dict of overrides or None (the defaults)
+    """
+    from graspq_core.simulation.world import World
+    hand = load_hand(hand)
+    worlds = getattr(_LOCAL, 'worlds', None)
+    if worlds is None or getattr(_LOCAL, 'pid', None) != os.getpid():
+        # a forked child inherits the table of its parent, not its pybullet clients
+        worlds = _LOCAL.worlds = BoundedCache(MAX_WORLDS, on_evict=lambda world: world.close())
+        _LOCAL.pid = os.getpid()
+    key = (getattr(obj, 'id', ''), getattr(obj, 'variant', ''), float(obj.mass),
+           str(obj.collision_path), str(hand.urdf_path), repr(config))
+    return worlds.get(key, lambda: World.create(obj, hand, config, arm=False))
+
+
+def close_world_hand(world, q_open, settings):
+    """Close the world's mounted hand from ``q_open`` until every motor stalls, then keep
+    squeezing; the world's clock advances by the steps taken. Returns ``close_hand``'s info."""
+    steps, info = close_hand(world.mhand, q_open, settings)
+    world.steps += steps
+    keep_squeezing(world.mhand, info)
+    info['steps'] = steps
+    return info
+
+
+def read_grasp(world, world_from_object, settings):
+    """The grasp the world's hand holds now, in the frame of ``world_from_object``.
+
+    Returns
+    -------
+    contacts : list of types.Contact (on the object's original mesh, normals into it)
+    joints : list of types.Joint (object frame)
+    positions : (n,) float, the hand's joint vector
+    """
+    contacts = read_contacts(world.client, world.hand_body, world.object_body,
+                             world.mhand.link_names, world.hand.link_chains, settings.contact_tol,
+                             settings.merge_radius, world_from_object)
+    contacts = on_original_surface(world.obj, contacts, settings.contact_tol, parts=True)
+    joints, _ = world.hand.joint_data(world.hand_body, world.client, world.mhand.index)
+    inverse = np.linalg.inv(world_from_object)
+    return contacts, object_frame_joints(joints, inverse), world.mhand.positions()
+
+
+def object_frame_joints(joints, inverse):
+    """The joints (types.Joint, world frame) in the frame ``inverse`` (4, 4) maps into."""
+    return [Joint(name=j.name, type=j.type, origin=inverse[:3, :3] @ j.origin + inverse[:3, 3],
+                  axis=inverse[:3, :3] @ j.axis, position=j.position, lower=j.lower,
+                  upper=j.upper) for j in joints]
+
+
+def _palm_inside(obj, hand, grasp_in_object):
+    # the approach measures distances to the object's surface: a hand wholly inside a closed
+    # mesh would touch nothing. The bounded static mesh answers (its cost does not grow with the
+    # mesh's)
     mesh = getattr(obj, 'mesh', None)
     geometry = getattr(obj, 'collision', None)
     if geometry is not None and not geometry.exact and geometry.static_mesh.is_watertight:
         mesh = geometry.static_mesh
     if mesh is None or not mesh.is_watertight:
         return False
-    palm = position + hand.palm_offset * Rotation.from_quat(quat).as_matrix()[:, 2]
+    palm = grasp_in_object[:3, 3] + hand.palm_offset * grasp_in_object[:3, 2]
     return bool(mesh.contains(palm[None, :])[0])
 
 
-def approach_to_contact(hb, object_body, position, rotation, standoff, settings):
+def approach_to_contact(world, grasp, standoff, settings):
     """Move the hand along its +z axis until it touches the object, then back off.
 
-    The hand starts ``settings.retreat`` behind ``position`` and advances by conservative steps
-    (the current clearance, which no translation can undercut), as OpenRAVE's grasper does with
-    fixed steps; then it backs off by ``standoff``.
+    The hand starts ``settings.retreat`` behind ``grasp`` and advances by conservative steps (the
+    current clearance, which no translation can undercut), as OpenRAVE's grasper does with fixed
+    steps; then it backs off by ``standoff``. Only the object counts: the table is checked at the
+    end pose (:func:`close_candidate`).
 
     Parameters
     ----------
-    hb : HandBody, already reset to the preshape
-    position : (3,) float, m, candidate base position (object frame = world)
-    rotation : (3, 3) float, candidate base orientation
+    world : World; grasp : (4, 4) float, world <- hand base at the candidate pose
     standoff : float, m
 
     Returns
     -------
-    (3,) float, the base position to close from, or None when the hand is never free of the
-    object along the ray, or never reaches it.
+    (4, 4) float, the pose to close from, or None when the hand is never free of the object along
+    the ray, or never reaches it
     """
-    quat = Rotation.from_matrix(rotation).as_quat()
-    axis = rotation[:, 2]
+    axis = grasp[:3, 2]
+    at = np.array(grasp, dtype=float)
+
+    def place(t):
+        at[:3, 3] = grasp[:3, 3] + t * axis
+        world.place_hand(at)
+
     t = -settings.retreat
-    hb.place(position + t * axis, quat)
+    place(t)
     # pybullet returns every triangle within the horizon, so keep it short: far-away queries
     # then find nothing and cost little
     horizon = 0.02
-    clearance = signed_distance(hb.client, hb.body, object_body, horizon)
+    clearance = signed_distance(world.client, world.hand_body, world.object_body, horizon)
     if clearance < 0:
         return None
     touch = 5e-4
@@ -70,79 +141,86 @@ def approach_to_contact(hb, object_body, position, rotation, standoff, settings)
         t += max(clearance - touch / 2, touch / 2)
         if t > settings.retreat:
             return None
-        hb.place(position + t * axis, quat)
-        clearance = signed_distance(hb.client, hb.body, object_body, horizon)
+        place(t)
+        clearance = signed_distance(world.client, world.hand_body, world.object_body, horizon)
     if clearance < -settings.penetration_tol:
         t -= touch
-    return position + (t - standoff) * axis
+    place(t - standoff)
+    return at.copy()
 
 
-def close_candidate(obj, hand, candidate, client=None, settings=None, metrics=True):
-    """Close a hand on a fixed object from a candidate pose and preshape.
+def close_candidate(obj, hand, candidate, orientation_id=0, world=None, config=None,
+                    metrics=True):
+    """Close a hand on an object resting in stable pose ``orientation_id``, from a candidate.
 
     Parameters
     ----------
-    obj : objects.ObjectModel (uses ``collision_path``, ``center``, ``distance_max``)
+    obj : objects.ObjectModel (its mass matters: the object is free)
     hand : HandModel or hand name
-    candidate : candidates.Candidate (uses ``pose``, the hand base in the object frame, and
-        ``preshape``, joint name -> value; mimic joints follow their leaders)
-    client : int or None, pybullet client (default: one DIRECT client per process)
-    settings : ClosureSettings or None (only used when the client's scene is first made)
-    metrics : bool, compute the metrics (needs graspq_core.metrics)
+    candidate : candidates.Candidate (``pose``: the hand base in the object frame; ``preshape``,
+        joint name -> value, mimic joints follow their leaders; ``approach['standoff']``)
+    orientation_id : int, the stable pose the object rests in (most probable first)
+    world : World or None, an armless world of this object and hand (default
+        :func:`closure_world` of ``config``)
+    config : simulation config or overrides, used when ``world`` is None
+    metrics : bool, compute the metrics
 
     Returns
     -------
-    ClosureResult
+    ClosureResult: ``grasp.hand_pose`` is the pose closed from (after the approach) in the
+    object frame of the resting object; contacts and joints are in the object frame as closed
+    (the object may have moved); ``info`` has the closing's stages, 'steps', 'moved' (m the
+    object moved while closing), 'orientation_id' and, when in collision, 'with'
     """
     hand = load_hand(hand)
-    scene = get_scene(client, settings)
-    settings = scene.settings
-    hb = scene.hand(hand)
-    body = scene.object(obj)
-    scene.activate(hb, body)
+    world = world or closure_world(obj, hand, config)
+    settings = ClosureSettings.from_config(world.cfg)
     pose = candidate.pose
     if getattr(pose, 'frame_id', 'object') not in ('object', 'world'):
         raise InputError(f'candidate pose must be in the object frame, not {pose.frame_id!r}')
-    position = np.asarray(pose.position, dtype=float)
-    quat = np.asarray(pose.quaternion, dtype=float)
-    config = dict(hand.preshapes[0])
-    preshape = dict(candidate.preshape or {})
-    for follower, (leader, mult) in hand.mimic.items():
-        if leader in preshape and follower not in preshape:
-            preshape[follower] = mult * float(preshape[leader])
-    config.update(preshape)
-    q0 = hb.reset(config)
+    rest = world.resting_pose(orientation_id)
+    world.restore_rest(orientation_id)   # the same start whatever closed before
+    mh = world.mhand
+    q0 = mh.reset(mh.configuration(candidate.preshape))
+    grasp = rest @ pose.matrix()
     if settings.approach == 'contact':
         standoff = float((getattr(candidate, 'approach', None) or {}).get('standoff', 0.0))
-        position = approach_to_contact(hb, body, position, Rotation.from_quat(quat).as_matrix(),
-                                       standoff, settings)
-        if position is None:
-            return ClosureResult('in_collision', None, None, 0, {'approach': 'blocked'})
+        grasp = approach_to_contact(world, grasp, standoff, settings)
+        if grasp is None:
+            world.park_robot()
+            return ClosureResult('in_collision', None, None, 0,
+                                 {'approach': 'blocked', 'with': 'object',
+                                  'orientation_id': int(orientation_id)})
     elif settings.approach != 'pose':
         raise InputError(f"closure approach must be 'contact' or 'pose', not {settings.approach!r}")
-    hb.place(position, quat)
-    pose_obj = Pose(position.copy(), quat.copy(), 'object')
-    if in_collision(hb.client, hb.body, body, settings.penetration_tol) \
-            or _palm_inside(obj, hand, position, quat):
-        return ClosureResult('in_collision', None, None, 0, {})
-    steps, info = close_hand(hb, q0, settings)
-    contacts = read_contacts(hb.client, hb.body, body, hb.link_names, hand.link_chains,
-                             settings.contact_tol, settings.merge_radius)
-    contacts = on_original_surface(obj, contacts, settings.contact_tol)
-    q = hb.positions()
+    world.place_hand(grasp)
+    in_object = np.linalg.inv(rest) @ grasp
+    info = {'orientation_id': int(orientation_id)}
+    if in_collision(world.client, world.hand_body, world.object_body, settings.penetration_tol) \
+            or _palm_inside(obj, hand, in_object):
+        info['with'] = 'object'
+    elif in_collision(world.client, world.hand_body, world.table, settings.penetration_tol):
+        info['with'] = 'table'
+    if 'with' in info:
+        world.park_robot()
+        return ClosureResult('in_collision', None, None, 0, info)
+    info.update(close_world_hand(world, q0, settings))
+    at_close = world.object_pose()
+    info['moved'] = float(np.linalg.norm(at_close[:3, 3] - rest[:3, 3]))
+    contacts, joints, q = read_grasp(world, at_close, settings)
     # a solver blow-up shows as joints pushed past their limits or absurd contact forces
-    info['unstable'] = bool(np.any(q < hb.lower - 0.05) or np.any(q > hb.upper + 0.05)
+    info['unstable'] = bool(np.any(q < mh.lower - 0.05) or np.any(q > mh.upper + 0.05)
                             or any(c.force > 1e4 for c in contacts))
-    joints, _ = hand.joint_data(hb.body, hb.client, hb.index)
-    grasp = Grasp(contacts=contacts, joints=joints, hand_pose=pose_obj,
-                  joint_names=tuple(hb.names), joint_positions=q)
-    if not contacts:
-        return ClosureResult('no_contact', grasp, None, steps, info)
+    grasp_pose = Pose.from_matrix(in_object, 'object')
+    result = Grasp(contacts=contacts, joints=joints, hand_pose=grasp_pose,
+                   joint_names=tuple(mh.names), joint_positions=q)
+    info['client'] = world.client
+    status = 'ok' if contacts else 'no_contact'
     evaluated = None
-    if metrics:
+    if metrics and contacts:
         evaluated = evaluate_contacts(obj, hand, contacts, joints)
         if evaluated.error is not None:
             # a degenerate contact set must not stop a batch; the grasp is kept, metrics left out
             info['metrics_error'] = evaluated.error
             evaluated = None
-    return ClosureResult('ok', grasp, evaluated, steps, info)
+    return ClosureResult(status, result, evaluated, info['steps'], info)

@@ -116,3 +116,32 @@ def close_hand(hb, q0, settings, trace=None):
             'timeout': steps >= max_steps, 'targets': targets.copy(), 'forces': forces.copy(),
             'driving': driving}
     return steps, info
+
+
+def keep_squeezing(mh, closed):
+    """Keep every joint the closing rule still drives pushing with its stall torque.
+
+    :func:`close_hand` leaves a stalled joint's target ``lag_tol`` ahead of it. Rigid bodies have
+    no pad compliance to store the squeeze: once the object creeps, or a penetration is corrected,
+    a joint that caught up with its target holds position with no force, and the grip is gone
+    (51 of 81 touching Barrett fingers idle at the lift start when only lagging joints kept
+    pushing; docs/fidelity.md). A real hand keeps its grip (the SDH holds its motor current; the
+    Barrett's worm gear locks a squeezed, elastic finger), which a target at the joint's limit
+    with the stall torque as force limit reproduces. Held joints (the Barrett's proximal after
+    breakaway) keep their position hold.
+
+    Parameters
+    ----------
+    mh : a hand body (``command``, ``upper``; optional ``pre_step`` hook), just closed
+    closed : dict, :func:`close_hand`'s info ('targets', 'forces': its last command; 'driving')
+    """
+    targets = np.array(closed['targets'], dtype=float)
+    forces = np.array(closed['forces'], dtype=float)
+    pushing = np.asarray(closed['driving'], bool)
+    targets[pushing] = mh.upper[pushing]
+    hook = getattr(mh, 'pre_step', None)
+    mh.pre_step = None  # no step follows here: the object's weight is not due yet
+    try:
+        mh.command(targets, forces)
+    finally:
+        mh.pre_step = hook

@@ -5,8 +5,6 @@ from dataclasses import dataclass, field
 from graspq_core.types import Grasp
 
 STATUSES = ('ok', 'in_collision', 'no_contact')
-#: Closing speed of the static closure's default scene, as a multiple of the hand's speed.
-STATIC_SPEED_SCALE = 2.0
 
 
 @dataclass
@@ -24,22 +22,34 @@ class ClosureSettings:
         hand moves along its approach axis from behind the candidate pose until it first touches
         the object, then backs off by the candidate's standoff; 'pose': the pose is used as given
     retreat : float, m, how far behind the candidate pose the 'contact' approach starts
-    speed_scale : float, closing speed as a multiple of the hand's ``closing.speed``. 1 here (the
-        real speed, for closing on a free object); the static closure's default scene uses
-        :data:`STATIC_SPEED_SCALE`: the object is fixed, so closing is quasi-static and a faster
-        close changes little but costs less
+    speed_scale : float, closing speed as a multiple of the hand's ``closing.speed``
+
+    :meth:`from_config` reads them from the simulation settings (``closure`` section, ``physics``,
+    ``protocol.close_max_time`` and ``protocol.contact_distance``): the values every closing uses.
     """
 
     dt: float = 1.0 / 240.0
-    solver_iterations: int = 20
-    settle_steps: int = 4
-    max_time: float = 3.0
+    solver_iterations: int = 100
+    settle_steps: int = 12
+    max_time: float = 2.0
     penetration_tol: float = 5e-4
-    contact_tol: float = 1e-3
-    merge_radius: float = 1e-2
+    contact_tol: float = 2e-3
+    merge_radius: float = 3e-3
     approach: str = 'contact'
     retreat: float = 0.25
     speed_scale: float = 1.0
+
+    @classmethod
+    def from_config(cls, cfg):
+        """The settings of a simulation config (:func:`graspq_core.simulation.config.load_config`)."""
+        c = cfg.closure
+        return cls(dt=float(cfg.physics.timestep),
+                   solver_iterations=int(cfg.physics.solver_iterations),
+                   settle_steps=int(c.settle_steps), max_time=float(cfg.protocol.close_max_time),
+                   penetration_tol=float(c.penetration_tol),
+                   contact_tol=float(cfg.protocol.contact_distance),
+                   merge_radius=float(c.merge_radius), approach=str(c.approach),
+                   retreat=float(c.retreat), speed_scale=float(c.speed_scale))
 
 
 @dataclass
@@ -58,8 +68,3 @@ class ClosureResult:
     metrics: object = None
     steps: int = 0
     info: dict = field(default_factory=dict)
-
-
-def default_settings():
-    """The static closure's settings: :class:`ClosureSettings` at :data:`STATIC_SPEED_SCALE`."""
-    return ClosureSettings(speed_scale=STATIC_SPEED_SCALE)

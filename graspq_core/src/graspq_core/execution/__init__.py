@@ -15,13 +15,13 @@ Conventions and defaults: ``docs/execution.md`` and ``config.yaml`` next to this
 from graspq_core.execution.arm import ArmKinematics
 from graspq_core.execution.campaign import CampaignSpec, run_campaign
 from graspq_core.execution.clusters import StopRule, run_cluster
-from graspq_core.execution.config import load_config
+from graspq_core.simulation.config import load_config
 from graspq_core.execution.feasibility import feasible
 from graspq_core.execution.handmade import top_down_candidate, upright_orientation
 from graspq_core.execution.protocol import REASONS, TryResult, run_protocol, run_try
 from graspq_core.execution.robot import Robot
 from graspq_core.execution.sim_robot import SimRobot
-from graspq_core.execution.world import World, gravity_in_object
+from graspq_core.simulation.world import World, gravity_in_object
 
 __all__ = ['ArmKinematics', 'CampaignSpec', 'REASONS', 'Robot', 'SimRobot', 'StopRule',
            'TryResult', 'World', 'feasible', 'gravity_in_object', 'load_config', 'run_campaign',

@@ -14,7 +14,7 @@ import numpy as np
 import pybullet as pb
 from scipy.spatial.transform import Rotation, Slerp
 
-from graspq_core.execution.mount import ARM_JOINTS, MOUNT_JOINT
+from graspq_core.simulation.mount import ARM_JOINTS, MOUNT_JOINT
 from graspq_core.hands.model import pybullet_joint_index
 
 
@@ -55,7 +55,7 @@ class ArmKinematics:
 
     Parameters
     ----------
-    urdf_path : path of the combined URDF (:func:`graspq_core.execution.mount.combined_urdf`)
+    urdf_path : path of the combined URDF (:func:`graspq_core.simulation.mount.combined_urdf`)
     arm_cfg : the ``arm`` config section
     """
 
@@ -88,7 +88,7 @@ class ArmKinematics:
         self._set(q)
         state = pb.getLinkState(self.body, self.ee, computeForwardKinematics=True,
                                 physicsClientId=self.client)
-        from graspq_core.execution.world import pose_matrix
+        from graspq_core.simulation.world import pose_matrix
         return pose_matrix(state[4], state[5])
 
     def _jacobian(self, q):

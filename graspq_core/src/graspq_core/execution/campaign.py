@@ -124,15 +124,6 @@ def _float(text):
         return math.nan
 
 
-def _closed_joints(text):
-    # the static closure's final joints (JSON object); None when absent or unreadable
-    try:
-        value = json.loads(text) if text else None
-    except (TypeError, ValueError):
-        return None
-    return {str(k): float(v) for k, v in value.items()} if isinstance(value, dict) else None
-
-
 def closure_statuses(path):
     """dict status -> how many candidates of a ``candidates.csv`` closed that way."""
     from graspq_core.candidate_table import read_table
@@ -165,7 +156,7 @@ def candidates_from_table(path, hand):
                     np.array([_float(row[f'pose_q{k}']) for k in 'xyzw']), 'object')
         cand = Candidate(row['candidate_id'], row.get('object_id', ''), hand.name, pose,
                          dict(hand.preshapes[index]), index)
-        cand.closed_joints = _closed_joints(row.get('joint_positions'))
+        cand.orientation_id = int(_float(row.get('orientation_id', 0)) or 0)
         out.append((cand, {m: _float(row.get(m)) for m in METRIC_NAMES},
                     {m: _float(row.get(f'{m}_n')) for m in METRIC_NAMES}))
     return out
@@ -219,45 +210,50 @@ def select(entries, feasible, top, strategy, rng, scores=None):
     return [ranked[int(rng.choice(s))] for s in strata if len(s)]
 
 
+def wanted_orientations(spec, obj):
+    """The resting poses a campaign tries: ``orientation_ids``, or the ``orientations`` most
+    probable ones."""
+    n_poses = len(obj.stable_poses())
+    if spec.orientation_ids is not None:
+        wanted = [int(o) for o in spec.orientation_ids]
+        bad = [o for o in wanted if not 0 <= o < n_poses]
+        if bad:
+            raise InputError(f'{obj.id} has {n_poses} stable poses; no orientation {bad[0]}')
+        return wanted
+    return list(range(min(int(spec.orientations), n_poses)))
+
+
 def feasible_orientations(spec, entries, progress=True, reasons=None):
     """dict candidate id -> orientation ids whose step-3 check passes with the true pose.
 
-    ``reasons``, a Counter, receives the verdict of every (candidate, orientation) pair that
-    failed ('ik_failed', 'table_collision').
+    Parameters
+    ----------
+    entries : dict orientation id -> list of (Candidate, metrics, normalized), the candidates
+        that closed with contact with the object resting in that pose
+    reasons : Counter or None, receives the verdict of every (candidate, orientation) pair that
+        failed ('ik_failed', 'table_collision')
     """
     from graspq_core.execution.feasibility import feasible
     from graspq_core.execution.protocol import lift_height
     worker.init(_settings(spec))
     world, kin = worker.get_world(spec.variants[0])
-    n_poses = len(world.obj.stable_poses())
-    if spec.orientation_ids is not None:
-        wanted = [int(o) for o in spec.orientation_ids]
-        bad = [o for o in wanted if not 0 <= o < n_poses]
-        if bad:
-            raise InputError(f'{world.obj.id} has {n_poses} stable poses; no orientation {bad[0]}')
-    else:
-        wanted = list(range(min(int(spec.orientations), n_poses)))
     clearance = float(world.cfg.protocol.select_clearance)
     lift = lift_height(world.obj, world.cfg)
-    out = {}
-    for cand, _, _ in engine_progress(len(entries), 'feasibility', 'cand', progress,
-                                      iterable=entries):
-        ok = []
-        for o in wanted:
-            grasp = world.resting_pose(o) @ cand.pose.matrix()
-            reason = feasible(world, kin, grasp, cand.preshape, clearance=clearance,
-                              closed=getattr(cand, 'closed_joints', None), lift=lift)[0]
-            if reason == 'ok':
-                ok.append(o)
-            elif reasons is not None:
-                reasons[reason] += 1
-        out[cand.id] = ok
+    pairs = [(o, cand) for o, rows in entries.items() for cand, _, _ in rows]
+    out = {cand.id: [] for _, cand in pairs}
+    for o, cand in engine_progress(len(pairs), 'feasibility', 'cand', progress, iterable=pairs):
+        grasp = world.resting_pose(o) @ cand.pose.matrix()
+        reason = feasible(world, kin, grasp, cand.preshape, clearance=clearance, lift=lift)[0]
+        if reason == 'ok':
+            out[cand.id].append(o)
+        elif reasons is not None:
+            reasons[reason] += 1
     return out
 
 
 def _static_frames(spec):
     """The fixed frames of the world for the bag's /tf_static: table top centre, arm base."""
-    from graspq_core.execution.config import load_config
+    from graspq_core.simulation.config import load_config
     cfg = load_config(spec.config_path, spec.config)
     table = Pose(np.array(list(cfg.table.center_xy) + [float(cfg.table.height)]),
                  np.array([0.0, 0.0, 0.0, 1.0]), 'world')
@@ -274,27 +270,44 @@ def _variants(spec):
     return ('custom',) if given else tuple(spec.variants)
 
 
-def _candidate_entries(spec, hand):
-    """(entries, closure status counts) of the campaign's candidate table."""
-    path = spec.candidates_path
-    if not path:
-        from graspq_core.candidate_table import generate_table
+def _candidate_entries(spec, hand, orientations):
+    """(entries by orientation, closure status counts) of the campaign's candidate tables.
+
+    The static closure depends on the resting pose (the table under the object, gravity), so
+    the candidates are closed once per wanted pose (``candidates.csv``, ``candidates_o<K>.csv``).
+    A given table (``candidates_path``) holds the closures of one pose: only that pose is tried.
+    """
+    from graspq_core.candidate_table import generate_table
+    if spec.candidates_path:
+        rows = candidates_from_table(spec.candidates_path, hand)
+        poses = {c.orientation_id for c, _, _ in rows} or {0}
+        entries = {o: [e for e in rows if e[0].orientation_id == o]
+                   for o in sorted(poses) if o in orientations}
+        return entries, Counter(closure_statuses(spec.candidates_path))
+    entries, statuses = {}, Counter()
+    for o in orientations:
         path = generate_table(dict(spec.object_spec), spec.hand, spec.table_dir,
-                              max_candidates=spec.generate, seed=spec.seed,
-                              jobs=spec.jobs, engine=spec.engine,
-                              address=spec.address)['path']
-    return candidates_from_table(path, hand), closure_statuses(path)
+                              max_candidates=spec.generate, seed=spec.seed, jobs=spec.jobs,
+                              engine=spec.engine, address=spec.address,
+                              orientation_id=o)['path']
+        entries[o] = candidates_from_table(path, hand)
+        statuses.update(closure_statuses(path))
+    return entries, statuses
 
 
 def _predicted_scores(spec, entries, feasible):
-    """dict candidate id -> predicted success at its first feasible resting pose."""
+    """dict candidate id -> predicted success at its first feasible resting pose (the metrics of
+    its closure in that pose)."""
     from graspq_core.ranking import ranking_context
-    pool = [e for e in entries if feasible.get(e[0].id)]
+    pool, contexts = [], []
+    world, _ = worker.get_world(spec.variants[0])
+    for cid, poses in feasible.items():
+        if poses:
+            pool.append(entries[(cid, poses[0])])
+            contexts.append(ranking_context(world.obj, Pose.from_matrix(
+                world.resting_pose(poses[0]), 'world')))
     if not pool:
         return {}
-    world, _ = worker.get_world(spec.variants[0])
-    contexts = [ranking_context(world.obj, Pose.from_matrix(
-        world.resting_pose(feasible[c.id][0]), 'world')) for c, _, _ in pool]
     p = predicted_success(pool, contexts, spec.model)
     return {c.id: float(v) for (c, _, _), v in zip(pool, p)}
 
@@ -346,19 +359,28 @@ def run_campaign(spec, progress=True):
     spec.validate()
     start = time.perf_counter()
     hand = load_hand(spec.hand)
-    entries, statuses = _candidate_entries(spec, hand)
+    from graspq_core.objects import load_object
+    spec_object = dict(spec.object_spec)
+    if spec_object.get('mass') is None and spec_object.get('density') is None:
+        spec_object['variant'] = spec.variants[0]
+    orientations = wanted_orientations(spec, load_object(**spec_object))
+    by_pose, statuses = _candidate_entries(spec, hand, orientations)
     unfeasible = Counter()
-    feasible = feasible_orientations(spec, entries, progress, unfeasible)
+    feasible = feasible_orientations(spec, by_pose, progress, unfeasible)
+    by_pair = {(e[0].id, o): e for o, rows in by_pose.items() for e in rows}
+    # one entry per candidate for the selection: the closure in its first feasible pose
+    entries = [by_pair[(cid, poses[0])] for cid, poses in feasible.items() if poses]
+    entries += [e for rows in by_pose.values() for e in rows if not feasible.get(e[0].id)]
     scores = None
     if spec.selection == 'predicted':
-        scores = _predicted_scores(spec, entries, feasible)
+        scores = _predicted_scores(spec, by_pair, feasible)
     chosen = select(entries, feasible, int(spec.top), spec.selection,
                     np.random.default_rng(spec.seed), scores)
     table = spec.table_dir / 'tries.csv'
     done = done_clusters(table)
     tasks = cluster_tasks(spec, chosen, feasible, done)
     log = TryLog(table, spec.bag, _static_frames(spec) if spec.bag is not None else (),
-                 {c.id: m for c, m, _ in chosen})
+                 {key: m for key, (_, m, _) in by_pair.items()})
     exec_start = time.perf_counter()
     with log, make_engine(spec.engine, spec.jobs, spec.address, worker.init, (_settings(spec),),
                           limit=len(tasks)) as engine, \
@@ -378,7 +400,9 @@ def run_campaign(spec, progress=True):
     return {'object': spec.object_spec.get('name'), 'hand': spec.hand, 'selection': spec.selection,
             'candidates': len(chosen),
             'candidates_feasible': sum(1 for v in feasible.values() if v),
-            'candidates_total': sum(statuses.values()), 'candidates_closed': len(entries),
+            'candidates_total': sum(statuses.values()),
+            'candidates_closed': sum(len(rows) for rows in by_pose.values()),
+            'orientations': orientations,
             'dropped': drop_summary(statuses, unfeasible, feasible, len(chosen)),
             'clusters': len(tasks),
             'clusters_skipped': len(done), 'tries': tries, 'scores': dict(log.counts),

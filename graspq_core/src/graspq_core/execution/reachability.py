@@ -2,7 +2,7 @@
 
 The same arm, mount, table and checks as step 3 of the lift protocol
 (:func:`graspq_core.execution.feasibility.feasible`: IK of the pre-grasp, grasp and lifted poses,
-robot clear of the table, the finger sweep when the closed joints are known), on the pose the
+robot clear of the table), on the pose the
 ranker ranks for, without tracking or positioning noise. A grasp this check passes starts its
 tries at once from the joints it returns.
 """
@@ -41,7 +41,7 @@ class ReachabilityChecker:
 
     def __init__(self, obj, hand, config=None):
         from graspq_core.execution.arm import ArmKinematics
-        from graspq_core.execution.world import World
+        from graspq_core.simulation.world import World
         self.world = World.create(obj, hand, config)
         self.kin = ArmKinematics(self.world.urdf_path, self.world.cfg.arm)
         self.lift = lift_height(obj, self.world.cfg)
@@ -51,9 +51,7 @@ class ReachabilityChecker:
         object is at ``world_from_object`` ((4, 4), the executor's world frame)."""
         grasp = np.asarray(world_from_object, float) @ candidate.pose.matrix()
         reason, q_pre, q_grasp = feasible(self.world, self.kin, grasp, candidate.preshape,
-                                          clearance=clearance,
-                                          closed=getattr(candidate, 'closed_joints', None),
-                                          lift=self.lift)
+                                          clearance=clearance, lift=self.lift)
         return Reach(reason, q_pre, q_grasp, grasp)
 
     def close(self):

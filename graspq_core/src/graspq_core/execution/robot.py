@@ -18,7 +18,7 @@ class Robot(ABC):
 
     Attributes
     ----------
-    cfg : the execution settings (:func:`graspq_core.execution.config.load_config`)
+    cfg : the execution settings (:func:`graspq_core.simulation.config.load_config`)
     obj : ObjectModel of the object on the table; hand : HandModel
     backend : str, 'sim' or the name of another backend (recorded with every try)
     joint_names : tuple of str, the hand joints, in the order of joint vectors
@@ -60,7 +60,7 @@ class Robot(ABC):
 
     # -- arm -------------------------------------------------------------------------------
     @abstractmethod
-    def check_feasible(self, grasp, preshape, closed=None, lift=0.0):
+    def check_feasible(self, grasp, preshape, lift=0.0):
         """Step 3: can the arm reach ``grasp`` (4, 4; world <- hand base), its pre-grasp and its
         pose raised by ``lift`` m, clear of the table? Returns ``(reason, q_pre, q_grasp)``, reason one of 'ok',
         'ik_failed', 'table_collision' (:func:`graspq_core.execution.feasibility.feasible`)."""

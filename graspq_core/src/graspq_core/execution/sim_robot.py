@@ -1,22 +1,22 @@
 """The simulated robot: the :class:`~graspq_core.execution.robot.Robot` interface over graspq's own
-pybullet world (:class:`~graspq_core.execution.world.World`) and arm kinematics.
+pybullet world (:class:`~graspq_core.simulation.world.World`) and arm kinematics.
 
 Moves from the initial pose to the pre-grasp pose and back are kinematic (teleports, nothing is
 touched there); everything from the pre-grasp pose to the release is simulated with the object
 free. Step 5 closes the mounted hand with the closing model of the static closure
-(:func:`graspq_core.closure.close_hand`) and reads its contacts with the same reader
-(:func:`graspq_core.closure.read_contacts`).
+(:func:`graspq_core.closure.close_world_hand`) and reads the grasp with the same reader
+(:func:`graspq_core.closure.read_grasp`).
 """
 
 import numpy as np
 
-from graspq_core.closure import ClosureSettings, close_hand
+from graspq_core.closure import ClosureSettings, close_world_hand, read_grasp
 from graspq_core.execution.arm import follow, settle
 from graspq_core.execution.feasibility import feasible
 from graspq_core.execution.robot import Robot
-from graspq_core.execution.world import matrix_pose
+from graspq_core.simulation.world import matrix_pose
 from graspq_core.tracking import TrackingNoise, noisy_pose
-from graspq_core.types import Joint, Pose
+from graspq_core.types import Pose
 
 
 class SimRobot(Robot):
@@ -82,8 +82,8 @@ class SimRobot(Robot):
         return noisy_pose(Pose.from_matrix(true_pose), noise, rng).matrix()
 
     # -- arm -------------------------------------------------------------------------------
-    def check_feasible(self, grasp, preshape, closed=None, lift=0.0):
-        return feasible(self.world, self.kin, grasp, preshape, closed=closed, lift=lift)
+    def check_feasible(self, grasp, preshape, lift=0.0):
+        return feasible(self.world, self.kin, grasp, preshape, lift=lift)
 
     def move_joints(self, q):
         self.world.set_arm(q, teleport_hand=True)
@@ -121,13 +121,9 @@ class SimRobot(Robot):
         return self.world.mhand.positions()
 
     def close_hand(self, q_open, max_time):
-        world, mh = self.world, self.world.mhand
-        settings = ClosureSettings(dt=world.dt, max_time=float(max_time), settle_steps=12)
-        steps, info = close_hand(mh, q_open, settings)
-        world.steps += steps
-        if self.cfg.protocol.get('squeeze_after_close', True):
-            keep_squeezing(mh, info)
-        return info
+        settings = ClosureSettings.from_config(self.cfg)
+        settings.max_time = float(max_time)
+        return close_world_hand(self.world, q_open, settings)
 
     def open_hand(self, q_open, seconds):
         mh = self.world.mhand
@@ -135,12 +131,7 @@ class SimRobot(Robot):
         settle(self.world, seconds)
 
     def grasp_state(self, world_from_object):
-        world = self.world
-        contacts = world.hand_contacts(world_from_object,
-                                       float(self.cfg.protocol.contact_distance))
-        joints, _ = self.hand.joint_data(world.hand_body, world.client, world.mhand.index)
-        inverse = np.linalg.inv(world_from_object)
-        return contacts, object_frame_joints(joints, inverse), world.mhand.positions()
+        return read_grasp(self.world, world_from_object, ClosureSettings.from_config(self.cfg))
 
     # -- the try's time series -------------------------------------------------------------
     def start_stream(self, rate, rng):
@@ -168,40 +159,6 @@ class SimRobot(Robot):
 
     def stop_stream(self):
         self.world.recorder = None
-
-
-def object_frame_joints(joints, inverse):
-    """The joints (types.Joint, world frame) expressed in the frame ``inverse`` maps into."""
-    return [Joint(name=j.name, type=j.type, origin=inverse[:3, :3] @ j.origin + inverse[:3, 3],
-                  axis=inverse[:3, :3] @ j.axis, position=j.position, lower=j.lower,
-                  upper=j.upper) for j in joints]
-
-
-def keep_squeezing(mh, closed):
-    """Keep every joint that stalled against the object pushing with its stall torque.
-
-    :func:`~graspq_core.closure.close_hand` leaves a stalled joint's target ``lag_tol`` ahead
-    of it. Rigid bodies have no pad compliance to store the squeeze, so the first tenth of a
-    millimetre the object creeps (or the contact's penetration is corrected) closes that gap
-    and the grip force falls to zero during the lift. A real hand keeps its grip (the SDH
-    holds its motor current; the Barrett's worm gear locks a squeezed, elastic finger), which
-    a target at the joint's limit with the stall torque as force limit reproduces.
-
-    Parameters
-    ----------
-    mh : MountedHand, just closed
-    closed : dict, ``close_hand``'s info ('targets', 'forces': its last command; 'driving')
-    """
-    targets = np.array(closed['targets'], dtype=float)
-    forces = np.array(closed['forces'], dtype=float)
-    # held joints (the Barrett's proximal after breakaway) keep their position hold
-    pushing = np.asarray(closed['driving'], bool) & (targets - mh.positions() > 0.5 * mh.lag_tol)
-    targets[pushing] = mh.upper[pushing]
-    hook, mh.pre_step = mh.pre_step, None  # no step follows here: the weight is not due yet
-    try:
-        mh.command(targets, forces)
-    finally:
-        mh.pre_step = hook
 
 
 def _fast_pose(matrix):

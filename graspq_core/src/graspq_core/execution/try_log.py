@@ -46,7 +46,8 @@ class TryLog:
     table : path of ``tries.csv`` (appended to; the header is written when it is new)
     bag : path of a bag folder or None (appended to)
     static_transforms : list of (parent, child, Pose) for the bag's /tf_static
-    candidate_metrics : dict candidate id -> dict metric -> value, the ``cand_*`` columns
+    candidate_metrics : dict (candidate id, orientation id) -> dict metric -> value: the static
+        closure's metrics in the try's resting pose, the ``cand_*`` columns
 
     Attributes
     ----------
@@ -93,8 +94,8 @@ class TryLog:
         """Append one finished cluster (list of protocol.TryResult): table first, then bag."""
         cluster_label = label([r.record.score for r in results])
         for r in results:
-            row = try_row(r.record, self.candidate_metrics.get(r.record.candidate_id),
-                          cluster_label=cluster_label)
+            key = (r.record.candidate_id, int(r.record.orientation_id))
+            row = try_row(r.record, self.candidate_metrics.get(key), cluster_label=cluster_label)
             self._csv.writerow({k: _cell(v) for k, v in row.items()})
             self.counts[r.record.score] += 1
             self.sim_s += r.sim_time

@@ -19,9 +19,9 @@ from graspq_core import constants
 from graspq_core.caching import BoundedCache
 from graspq_core.execution.arm import ArmKinematics
 from graspq_core.execution.clusters import run_cluster
-from graspq_core.execution.config import load_config
+from graspq_core.simulation.config import load_config
 from graspq_core.execution.protocol import run_try
-from graspq_core.execution.world import World
+from graspq_core.simulation.world import World
 
 #: Worlds (two pybullet clients each) a process keeps at most.
 MAX_WORLDS = 4

@@ -15,10 +15,10 @@ from graspq_core.execution.protocol import steps
 from graspq_core.execution.protocol.reasons import REASONS
 from graspq_core.execution.protocol.state import TryResult, TryState
 from graspq_core.execution.protocol.steps import lift_height
-from graspq_core.execution.sim_robot import SimRobot, keep_squeezing
+from graspq_core.execution.sim_robot import SimRobot
 from graspq_core.types import ExperimentalGrasp, Pose
 
-__all__ = ['REASONS', 'TryResult', 'TryState', 'feasible', 'keep_squeezing', 'lift_height',
+__all__ = ['REASONS', 'TryResult', 'TryState', 'feasible', 'lift_height',
            'run_protocol', 'run_try']
 
 #: Steps 1-7 in order: (name, function); a function's reason code ends the try.
@@ -33,7 +33,7 @@ def run_try(world, kin, candidate, orientation_id=0, rng=None, try_index=0, ids=
 
     Parameters
     ----------
-    world : execution.world.World
+    world : simulation.world.World
     kin : execution.arm.ArmKinematics of the same robot
     candidate, orientation_id, rng, try_index, ids, on_step, cancel, record_stream,
     estimate_pose, after_close : as :func:`run_protocol`

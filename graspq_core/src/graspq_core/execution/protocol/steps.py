@@ -10,7 +10,7 @@ import numpy as np
 
 from graspq_core.execution.arm import noisy_matrix, pose_error
 from graspq_core.execution.feasibility import translate_z
-from graspq_core.execution.world import gravity_in_object
+from graspq_core.simulation.world import gravity_in_object
 from graspq_core.metrics.adapters import evaluate_contacts
 from graspq_core.types import Pose
 
@@ -57,8 +57,7 @@ def check_feasible(robot, state):
     state.pregrasp = state.grasp @ translate_z(-float(p.pregrasp_distance))
     state.record.hand_pose = Pose.from_matrix(state.grasp)
     reason, state.q_pre, state.q_grasp = robot.check_feasible(
-        state.grasp, state.candidate.preshape,
-        closed=getattr(state.candidate, 'closed_joints', None), lift=state.record.lift_height)
+        state.grasp, state.candidate.preshape, lift=state.record.lift_height)
     return None if reason == 'ok' else reason
 
 

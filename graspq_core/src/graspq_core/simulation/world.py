@@ -38,17 +38,17 @@ import numpy as np
 import pybullet as pb
 import pybullet_data
 
-from graspq_core.closure.contacts import read_contacts
-from graspq_core.closure.projection import on_original_surface
 from graspq_core.errors import InputError
-from graspq_core.execution.config import load_config
-from graspq_core.execution.mount import (ARM_JOINTS, FLANGE_LINK, arm_urdf_path, combined_urdf,
+from graspq_core.simulation.config import load_config
+from graspq_core.simulation.mount import (ARM_JOINTS, FLANGE_LINK, arm_urdf_path, combined_urdf,
                                          mount_matrix)
 from graspq_core.hands import load_hand
 from graspq_core.hands.bullet import HandBody
 from graspq_core.hands.model import pybullet_joint_index
 
 TABLE_THICKNESS = 0.04
+#: m above the table top where a world without an arm keeps its hand between uses
+HAND_PARK = 1.0
 
 
 def pose_matrix(position, quaternion):
@@ -148,7 +148,7 @@ class World:
     """
 
     @classmethod
-    def create(cls, obj, hand, config=None, client=None):
+    def create(cls, obj, hand, config=None, client=None, arm=True):
         """Connect (or use ``client``), load the scene and return the world.
 
         Parameters
@@ -157,8 +157,11 @@ class World:
         hand : HandModel or hand name
         config : config Section, or dict of overrides, or None for the defaults
         client : int or None
+        arm : bool, load the arm; without it (the static closure's world) the hand is placed by
+            :meth:`place_hand` and parked above the table (:data:`HAND_PARK`) between uses
         """
         self = cls()
+        self.with_arm = bool(arm)
         self.cfg = config if hasattr(config, 'physics') else load_config(overrides=config)
         self.obj = obj
         self.hand = load_hand(hand)
@@ -193,20 +196,16 @@ class World:
         self.mount = mount_matrix(cfg.mount.flange, cfg.mount.adapter, cfg.mount.yaw)
         self.urdf_path = combined_urdf(self.hand, cfg.mount.flange, cfg.mount.adapter,
                                        cfg.mount.yaw)
-        self.arm = pb.loadURDF(str(arm_urdf_path()), useFixedBase=True, physicsClientId=c)
-        arm_index = pybullet_joint_index(self.arm, c)
-        self.arm_ids = [arm_index[name] for name in ARM_JOINTS]
-        self.flange = arm_index['link:' + FLANGE_LINK]
-        for j in range(pb.getNumJoints(self.arm, physicsClientId=c)):
-            # kinematic arm: no motors may fight the joint resets
-            pb.setJointMotorControl2(self.arm, j, pb.VELOCITY_CONTROL, force=0.0,
-                                     physicsClientId=c)
+        self.arm, self.arm_ids, self.flange = None, [], None
+        if self.with_arm:
+            self._load_arm()
         self.hand_body = pb.loadURDF(str(self.hand.urdf_path), useFixedBase=False,
                                      flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=c)
         self.mhand = MountedHand(self.hand, self.hand_body, c)
         self.hand_com = _inertial_offset(self.hand_body, c)
         mu = float(cfg.friction.hand_object)
-        arm_links = range(-1, pb.getNumJoints(self.arm, physicsClientId=c))
+        arm_links = range(-1, pb.getNumJoints(self.arm, physicsClientId=c)) if self.arm is not None \
+            else ()
         for link in self.mhand.link_names:
             # bullet multiplies spinning coefficients too: 1 here makes the object's value the
             # pair value (left at pybullet's 0, any object value would be void). Not rolling:
@@ -228,7 +227,39 @@ class World:
         self._weight = [0.0, 0.0, -float(cfg.physics.gravity) * float(self.obj.mass)]
         if self.compensated:
             self.mhand.pre_step = self._object_weight
-        self.set_arm(cfg.arm.initial_joints, teleport_hand=True)
+        self.park_robot()
+        # every resting pose settles from this state, whatever ran in the world before
+        self._initial = pb.saveState(physicsClientId=c)
+
+    def _load_arm(self):
+        c = self.client
+        self.arm = pb.loadURDF(str(arm_urdf_path()), useFixedBase=True, physicsClientId=c)
+        arm_index = pybullet_joint_index(self.arm, c)
+        self.arm_ids = [arm_index[name] for name in ARM_JOINTS]
+        self.flange = arm_index['link:' + FLANGE_LINK]
+        for j in range(pb.getNumJoints(self.arm, physicsClientId=c)):
+            # kinematic arm: no motors may fight the joint resets
+            pb.setJointMotorControl2(self.arm, j, pb.VELOCITY_CONTROL, force=0.0,
+                                     physicsClientId=c)
+
+    def park_robot(self):
+        """The robot out of the way: the arm in its initial pose, or (no arm) the hand at
+        :data:`HAND_PARK` above the table."""
+        if self.with_arm:
+            self.set_arm(self.cfg.arm.initial_joints, teleport_hand=True)
+        else:
+            park = np.eye(4)
+            park[:3, 3] = list(self.cfg.object.xy) + [self.table_top + HAND_PARK]
+            self.place_hand(park)
+
+    def place_hand(self, target):
+        """Teleport the hand base to ``target`` ((4, 4), world <- hand base) at rest and hold it
+        there (kinematic placement: nothing may be in the way)."""
+        self.hold_hand(target)
+        position, quaternion = matrix_pose(np.asarray(target) @ self.hand_com)
+        pb.resetBasePositionAndOrientation(self.hand_body, position, quaternion,
+                                           physicsClientId=self.client)
+        pb.resetBaseVelocity(self.hand_body, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
 
     def _load_table(self):
         c, cfg = self.client, self.cfg
@@ -300,7 +331,8 @@ class World:
         key = int(orientation_id)
         if key not in cache:
             start = self.stable_pose(key)
-            self.set_arm(self.cfg.arm.initial_joints, teleport_hand=True)
+            pb.restoreState(self._initial, physicsClientId=self.client)
+            self.park_robot()
             self.set_object_pose(start)
             limit = int(float(self.cfg.protocol.rest_time) / self.dt)
             check = max(int(0.05 / self.dt), 1)
@@ -369,13 +401,10 @@ class World:
                                     targetVelocities=[[0.0]] * len(self.arm_ids),
                                     physicsClientId=self.client)
         target = self.flange_target() if hand_target is None else hand_target
-        self.hold_hand(target)
         if teleport_hand:
-            position, quaternion = matrix_pose(target @ self.hand_com)
-            pb.resetBasePositionAndOrientation(self.hand_body, position, quaternion,
-                                               physicsClientId=self.client)
-            pb.resetBaseVelocity(self.hand_body, [0, 0, 0], [0, 0, 0],
-                                 physicsClientId=self.client)
+            self.place_hand(target)
+        else:
+            self.hold_hand(target)
 
     def hold_hand(self, target, quaternion=None):
         """Move the mount constraint's target to ``target`` (4, 4), world <- hand base.
@@ -405,7 +434,7 @@ class World:
     def robot_touches(self, other, distance=0.0, hand_only=False):
         """True when the hand (or, unless ``hand_only``, the arm) is within ``distance`` (m;
         negative = penetrating) of body ``other``; uses closest points, so no step is needed."""
-        bodies = (self.hand_body,) if hand_only else (self.hand_body, self.arm)
+        bodies = (self.hand_body,) if hand_only or self.arm is None else (self.hand_body, self.arm)
         for body in bodies:
             points = pb.getClosestPoints(body, other, distance=max(distance, 0.0),
                                          physicsClientId=self.client)
@@ -413,28 +442,30 @@ class World:
                 return True
         return False
 
-    def hand_contacts(self, world_from_object, contact_distance=0.002, merge_radius=0.01):
-        """Contacts between hand links and the object after the last step, in the object frame
-        (:func:`graspq_core.closure.read_contacts`, the reader of the static closure too).
-
-        Parameters
-        ----------
-        world_from_object : (4, 4) float, the object pose to express the contacts in
-        contact_distance : float, m, largest separation still read as contact
-        merge_radius : float, m, points of one link closer than this are merged
-
-        Returns
-        -------
-        list of types.Contact (normals into the object), on the object's original mesh
-        (read on its convex parts, then projected: :func:`graspq_core.closure.projection.
-        on_original_surface`)
-        """
-        contacts = read_contacts(self.client, self.hand_body, self.object_body,
-                                 self.mhand.link_names, self.hand.link_chains, contact_distance,
-                                 merge_radius, world_from_object)
-        return on_original_surface(self.obj, contacts, contact_distance, parts=True)
-
     def close(self):
         """Disconnect the client if this world made it."""
         if self.owns_client and pb.isConnected(self.client):
             pb.disconnect(self.client)
+
+
+def nearest_stable_pose(obj, world_from_object):
+    """The stable pose whose gravity direction (object frame) is nearest the object's in a pose.
+
+    Parameters
+    ----------
+    obj : ObjectModel
+    world_from_object : (4, 4) float, the object's pose in a z-up frame
+
+    Returns
+    -------
+    index : int, into ``obj.stable_poses()`` (most probable first)
+    angle : float, rad, between the two gravity directions
+    """
+    gravity = gravity_in_object(world_from_object)
+    best, best_angle = 0, np.inf
+    for i, (matrix, _) in enumerate(obj.stable_poses()):
+        cos = float(np.clip(gravity_in_object(matrix) @ gravity, -1.0, 1.0))
+        angle = float(np.arccos(cos))
+        if angle < best_angle:
+            best, best_angle = i, angle
+    return best, best_angle

@@ -4,9 +4,9 @@ import pytest
 
 from graspq_core.errors import InputError
 from graspq_core.execution.arm import pose_error, settle
-from graspq_core.execution.config import load_config
+from graspq_core.simulation.config import load_config
 from graspq_core.execution.handmade import upright_orientation
-from graspq_core.execution.world import gravity_in_object, matrix_pose, pose_matrix
+from graspq_core.simulation.world import gravity_in_object, matrix_pose, pose_matrix
 
 
 def test_config_defaults_and_overrides():

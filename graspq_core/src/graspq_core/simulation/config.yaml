@@ -1,8 +1,8 @@
 # graspq execution world and protocol defaults (docs/execution.md explains every choice).
 # Units: m, rad, s, kg, N.
 physics:
-  timestep: 0.004166666666666667   # 1/240 s, pybullet's default (1/480 s + 60 iterations: converged, ~2.6x the cost)
-  solver_iterations: 30            # enough for a hand squeezing a free object without jitter
+  timestep: 0.004166666666666667   # 1/240 s, pybullet's default (BURG-toolkit: "should not be changed light-heartedly")
+  solver_iterations: 100           # BURG-toolkit's 100; at 30, contacts sank 1.6 mm (p90 4.9) and ejected light objects (docs/fidelity.md)
   gravity: 9.81
   compensate_robot_gravity: true   # gravity on the object only (docs/execution.md)
 friction:                          # pybullet multiplies the two bodies' coefficients: the values
@@ -10,6 +10,13 @@ friction:                          # pybullet multiplies the two bodies' coeffic
   table_object: 0.5                # plastic on wood (GraspIt 0.4 / 0.3 static / kinetic, rounded up)
   spinning: 0.003                  # m, pair torsional friction (torque <= this x normal force): soft pads,
   rolling: 0.0                     # mu 0.5 x ~6 mm patch; without it a pinch turns about its contact line
+closure:                           # the one closing model: the static closure and step 5 of the protocol
+  approach: contact                # from behind the candidate along its approach to the first touch, back by its standoff (OpenRAVE's grasper); 'pose': as given
+  retreat: 0.25                    # m behind the candidate pose where the contact approach starts
+  penetration_tol: 0.0005          # m: a start pose deeper than this into the object or the table is in collision
+  merge_radius: 0.003              # m: a link's contact points closer than this merge; 3 mm keeps a finger's line contact (1 cm made it one point)
+  settle_steps: 12                 # steps simulated after every motor stalled
+  speed_scale: 1.0                 # closing speed x the hand's closing.speed (the datasheet speed)
 table:
   size: [0.60, 1.00]               # x (away from the arm), y; metres
   height: 0.30                     # table top above the floor
@@ -46,7 +53,6 @@ protocol:
   open_time: 0.5
   retreat_distance: 0.05           # back along the approach after opening, before returning
   close_max_time: 2.0              # cap of one closing, simulated seconds
-  squeeze_after_close: true        # stalled joints keep pushing at their stall torque (protocol.keep_squeezing)
   rest_time: 3.0                   # s, at most, for a stable pose to come to rest in the simulation
   settle_time: 0.25                # the object settles on the table before the try starts
   moved_position: 0.01             # the object moved before closing: more than this ...
@@ -54,5 +60,4 @@ protocol:
   held_min_rise: 0.5               # after the lift the object rose by at least this share of it
   contact_distance: 0.002          # hand and object closer than this count as touching
   select_clearance: 0.01           # campaigns pick candidates this far clear of the table
-  sweep_penetration: 0.002         # m: the fingers' sweep to the static closure's closed joints may touch the table this deep
   record_rate: 10.0                # Hz, time series of a try (poses, joints) for the bag
