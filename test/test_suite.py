@@ -29,7 +29,7 @@ from rclpy.executors import MultiThreadedExecutor  # noqa: E402
 from visualization_msgs.msg import Marker, MarkerArray  # noqa: E402
 
 pytestmark = pytest.mark.ros
-OBJECT, HAND = 'box', 'barrett'
+OBJECT, HAND = 'bottle', 'barrett'  # upright: reachable top and side grasps
 
 
 @pytest.fixture(scope='module')
@@ -69,6 +69,11 @@ def suite(tmp_path_factory, test_model):
     action = ActionClient(node, ExecuteGrasp, '/graspq/execute_grasp')
     assert action.wait_for_server(timeout_sec=90), proc.output()
     info['action'] = action
+    poses = []   # the ranker plans with the tracked pose: wait until the tracker publishes one
+    sub = node.create_subscription(PoseStamped, '/graspq/object_pose', poses.append, 10)
+    assert wait_for(lambda: poses, 30), proc.output()
+    node.destroy_subscription(sub)
+    time.sleep(0.2)   # the ranker's subscription gets it too
     yield info
     executor.shutdown()
     node.destroy_node()
@@ -127,10 +132,24 @@ def test_rank_grasps_order_fields_and_markers(suite):
     node.destroy_subscription(sub)
 
 
+def _resting_pose_msg():
+    from graspq_core.objects import load_object
+    from graspq_core.simulation.world import World
+    from graspq_core.types import Pose
+    from graspq_nodes.conversions import pose_to_msg
+    world = World.create(load_object(OBJECT, variant='light'), HAND, arm=False)
+    try:
+        return pose_to_msg(Pose.from_matrix(world.resting_pose(0), 'world'))
+    finally:
+        world.close()
+
+
 def test_concurrent_rank_calls_are_answered_correctly(suite):
     node = suite['node']
-    requests = [dict(seed=11, max_grasps=6), dict(seed=12, max_grasps=6),
-                dict(seed=11, max_grasps=6, hand='sdh')]
+    pose = _resting_pose_msg()   # one pose for all: the tracked one is noisy
+    requests = [dict(seed=11, max_grasps=6, object_pose=pose),
+                dict(seed=12, max_grasps=6, object_pose=pose),
+                dict(seed=11, max_grasps=6, hand='sdh', object_pose=pose)]
     serial = [rank(node, **dict(r)) for r in requests]
     results = [None] * len(requests)
 
@@ -282,7 +301,10 @@ def test_replay_into_the_evaluator_matches_recorded_metrics(suite, tmp_path):
         e = by_id[t.try_id]
         for name in ('qa1', 'qa2', 'qa3', 'qb1', 'qc1', 'qd1', 'qd2'):
             a, b = getattr(t.metrics, name), getattr(e.metrics, name)
-            assert (math.isnan(a) and math.isnan(b)) or math.isclose(a, b, rel_tol=1e-6,
+            # the replayed joints come from forward kinematics of the recorded hand pose; QD2, an
+            # inverse condition number, turns their last digits into a 1e-5 relative change
+            rel = 1e-4 if name == 'qd2' else 1e-6
+            assert (math.isnan(a) and math.isnan(b)) or math.isclose(a, b, rel_tol=rel,
                                                                      abs_tol=1e-9), name
         assert t.metrics.force_closure == e.metrics.force_closure
 

@@ -43,7 +43,7 @@ def _tasks(count, variant='light'):
 
     from graspq_core.execution.clusters import StopRule
     from graspq_core.execution.handmade import top_down_candidate, upright_orientation
-    from graspq_core.execution.world import World
+    from graspq_core.simulation.world import World
     from graspq_core.objects import load_object
     obj = load_object('box', variant=variant)
     world = World.create(obj, 'barrett')

@@ -6,9 +6,10 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 from graspq_core.candidates import Candidate
-from graspq_core.closure import close_candidate
+from graspq_core.closure import close_candidate, closure_world
 from graspq_core.closure.projection import SurfaceIndex, project_contacts
 from graspq_core.errors import InputError
+from graspq_core.execution.handmade import top_down_candidate
 from graspq_core.hands import load_hand
 from graspq_core.objects import make_object
 from graspq_core.objects.collision import CollisionSettings, collision_geometry
@@ -62,17 +63,14 @@ def test_detailed_mesh_is_decimated_within_tolerance_and_cached():
 
 
 def test_closure_contacts_are_projected_onto_the_original_mesh():
-    mesh = detailed_sphere(5000, radius=0.035)
-    obj = make_object(mesh, mass=0.1, id='sphere5k')
+    # a 12 cm ball, heavy: the fingers reach round it before the table and do not roll it away
+    mesh = detailed_sphere(5000, radius=0.06)
+    obj = make_object(mesh, mass=3.0, id='sphere5k')
     obj.collision_settings = SMALL
     hand = load_hand('barrett')
-    candidate = Candidate(id='t', object_id='sphere5k', hand='barrett',
-                          pose=Pose(np.array([0.0, 0.0, 0.2]),
-                                    Rotation.from_euler('x', 180, degrees=True).as_quat(),
-                                    'object'),
-                          preshape=hand.preshapes[0], preshape_index=0,
-                          approach={'standoff': 0.01})
-    r = close_candidate(obj, hand, candidate)
+    candidate = top_down_candidate(closure_world(obj, hand), 0, standoff=0.01)
+    candidate.approach = {'standoff': 0.01}
+    r = close_candidate(obj, hand, candidate, 0)
     assert r.status == 'ok' and len(r.grasp.contacts) >= 3
     index = SurfaceIndex(mesh.vertices, mesh.faces)
     points = np.array([c.point for c in r.grasp.contacts])
@@ -83,7 +81,7 @@ def test_closure_contacts_are_projected_onto_the_original_mesh():
     # within the documented tolerance of where the simplified mesh was touched: the static
     # mesh's deviation plus the contact distance plus the merge of a link's points
     radial = np.linalg.norm(points, axis=1)
-    assert np.all(np.abs(radial - 0.035) < 1e-3)
+    assert np.all(np.abs(radial - 0.06) < 1e-3)
     assert r.metrics is not None
 
 

@@ -32,7 +32,8 @@ def predictor():
 def test_key_changes_with_mesh_hand_and_settings(tmp_path):
     box, hand, params = load_object('box'), load_hand('barrett'), CandidateParams(max_candidates=8)
     key = grasp_tables.table_key(box, hand, params, 0)
-    assert grasp_tables.table_key(load_object('box', variant='heavy'), hand, params, 0) == key
+    # the object is free while the hand closes: its mass is part of the key
+    assert grasp_tables.table_key(load_object('box', variant='heavy'), hand, params, 0) != key
     assert grasp_tables.table_key(box, hand, params, 1) != key
     assert grasp_tables.table_key(box, hand, CandidateParams(max_candidates=9), 0) != key
     moved = box.mesh.copy()
@@ -57,8 +58,11 @@ def test_table_round_trips_through_its_file():
     read = grasp_tables.load_table(box, hand, params, 2)
     assert read is not table and not read.missing(read.candidates)
     for c in table.candidates:
-        a, b = table.results[c.id], read.results[c.id]
+        a, b = table.results[(c.id, 0)], read.results[(c.id, 0)]
         assert a.status == b.status and a.steps == b.steps
+        if a.grasp is None:
+            assert b.grasp is None
+            continue
         assert np.allclose(a.grasp.joint_positions, b.grasp.joint_positions)
         assert [x.link for x in a.grasp.contacts] == [x.link for x in b.grasp.contacts]
         assert np.allclose([x.point for x in a.grasp.contacts], [x.point for x in b.grasp.contacts])

@@ -70,11 +70,11 @@ def test_unknown_names_are_input_errors(pipeline):
 
 def test_reachable_only_keeps_grasps_the_executor_can_start(pipeline, predictor):
     from graspq_core.execution.feasibility import feasible
-    checker = pipeline.reachability('box', 'barrett')
+    checker = pipeline.reachability('bottle', 'barrett')
     pose = Pose.from_matrix(checker.world.resting_pose(0), 'world')
-    full = pipeline.rank_detailed('box', 'barrett', predictor, 100, max_candidates=40, seed=4,
+    full = pipeline.rank_detailed('bottle', 'barrett', predictor, 100, max_candidates=80, seed=4,
                                   object_pose=pose)
-    loose = pipeline.rank_detailed('box', 'barrett', predictor, 100, max_candidates=40, seed=4,
+    loose = pipeline.rank_detailed('bottle', 'barrett', predictor, 100, max_candidates=80, seed=4,
                                    object_pose=pose, reachable_only=False)
     unreachable = sum(full.dropped.get(k, 0) for k in ('ik_failed', 'table_collision'))
     assert unreachable > 0 and full.n_evaluated + unreachable == loose.n_evaluated
@@ -84,11 +84,11 @@ def test_reachable_only_keeps_grasps_the_executor_can_start(pipeline, predictor)
         # the joints it carries reach the grasp, and step 3's check agrees at this pose
         assert g.reach.reason == 'ok' and g.reach.q_grasp.shape == (7,)
         assert feasible(checker.world, checker.kin, g.reach.grasp, g.candidate.preshape,
-                        closed=g.candidate.closed_joints, lift=checker.lift)[0] == 'ok'
+                        lift=checker.lift)[0] == 'ok'
     # the model sees where gravity points in the object frame and the object's mass
     from graspq_core.simulation.world import gravity_in_object
     assert np.allclose([full.context[f'gravity_{a}'] for a in 'xyz'],
                        gravity_in_object(pose.matrix()))
-    assert full.context['object_mass'] == pytest.approx(pipeline.object('box').mass)
+    assert full.context['object_mass'] == pytest.approx(pipeline.object('bottle').mass)
     with pytest.raises(InputError, match='mass'):
-        pipeline.rank_detailed('box', 'barrett', predictor, 1, object_pose=pose, object_mass=-1)
+        pipeline.rank_detailed('bottle', 'barrett', predictor, 1, object_pose=pose, object_mass=-1)

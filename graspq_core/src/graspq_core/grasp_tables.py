@@ -307,7 +307,7 @@ def _pack(candidates, results):
                                for _, g in grasps], dtype=float).reshape(-1, 7)
     a['joint_names'] = np.array(grasps[0][1].joint_names if grasps else (), dtype=str)
     a['joint_positions'] = np.array([g.joint_positions for _, g in grasps],
-                                    dtype=float).reshape(len(grasps), -1)
+                                    dtype=float).reshape(len(grasps), len(a['joint_names']))
     joints = [g.joints for _, g in grasps]
     q = len(joints[0]) if joints else 0
     a['jn_names'] = np.array([j.name for j in joints[0]] if q else (), dtype=str)

@@ -128,11 +128,11 @@ class GraspPipeline:
         keep = []
         for c, position, quaternion in zip(candidates, positions, quaternions):
             body.place(position, quaternion)
-            body.reset({**hand.preshapes[0], **(c.preshape or {})})
+            body.reset(body.configuration(c.preshape))
             lowest = min(pb.getAABB(body.body, link, physicsClientId=client)[0][2]
                          for link in links)
             keep.append(lowest >= support)
-        return keep  # the scene restores its parked state before the next closing
+        return keep  # the closure world restores its resting state before the next closing
 
     def table(self, object_id, hand, max_candidates=0, seed=0):
         """The :class:`~graspq_core.grasp_tables.GraspTable` of an object, hand and candidate

@@ -107,7 +107,9 @@ class ExperimentalGrasp:
 
     gravity : (3,) float, unit gravity direction in the object frame
     object_mass : kg; object_volume : m^3; lift_height : m; hold_time : s
-    estimated_object_pose / true_object_pose / hand_pose : Pose in the world frame
+    estimated_object_pose / true_object_pose / hand_pose : Pose in the world frame; the true
+        object pose and the hand pose are those of the closed grasp (step 5), or of step 1 /
+        step 3's plan for a try that ended before closing
     joint_names / joint_positions : hand joints at closure, radians or metres
     contacts : list[Contact] at closure, in the object frame
     metrics : dict metric name -> raw value (NaN undefined); metrics_normalized likewise

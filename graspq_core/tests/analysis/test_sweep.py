@@ -12,7 +12,7 @@ from graspq_core.hands import load_hand
 
 def test_two_values_of_one_parameter_give_two_evaluated_models(tmp_path, tiny_model):
     grid = [('proximal_length', [0.06, 0.09])]
-    designs, result, best = run_sweep('sah', grid, ['lemon'], tmp_path, candidates=8, jobs=1,
+    designs, result, best = run_sweep('sah', grid, ['jar'], tmp_path, candidates=16, jobs=1,
                                       model=tiny_model, progress=False)
     assert len(designs) == 2
     assert list(designs['proximal_length']) == [0.06, 0.09]
@@ -23,7 +23,7 @@ def test_two_values_of_one_parameter_give_two_evaluated_models(tmp_path, tiny_mo
         origin = ET.parse(hand.urdf_path).getroot().find(
             "joint[@name='index_med_joint']/origin").get('xyz')
         lengths.append(float(origin.split()[0]))
-        assert (tmp_path / 'tables' / name / 'lemon' / 'candidates.csv').is_file()
+        assert (tmp_path / 'tables' / name / 'jar' / 'candidates.csv').is_file()
         assert designs.loc[name, 'candidates'] > 0
     assert lengths == pytest.approx([0.06, 0.09])
     assert best in designs.index and designs.loc[best, 'best']
@@ -55,7 +55,7 @@ def test_cli_sweep_json_and_errors(tmp_path, tiny_model, capsys):
     import json
 
     from graspq_core.cli import main
-    base = ['hands', 'sweep', '--hand', 'sah', '--objects', 'lemon', '--out', str(tmp_path),
+    base = ['hands', 'sweep', '--hand', 'sah', '--objects', 'jar', '--out', str(tmp_path),
             '--candidates', '6', '--jobs', '1', '--model', tiny_model]
     assert main(base + ['--param', 'finger_spacing=0.04', '--json']) == 0
     doc = json.loads(capsys.readouterr().out)

@@ -1,6 +1,7 @@
 """The one closing model: hands closing on objects resting on the table, free to move."""
 
 import numpy as np
+import pybullet as pb
 import pytest
 import trimesh
 from scipy.spatial.transform import Rotation
@@ -92,10 +93,13 @@ def test_barrett_from_the_side_wraps_the_can_and_reads_the_palm(can):
     assert r.metrics is not None and r.metrics.force_closure
 
 
-def test_sdh_from_above_on_a_can_and_a_box(can):
+def test_sdh_from_above_on_a_bottle_and_a_box():
+    # taller than the 10 cm can: the SDH's opened fingers (15.5 cm) sweep down to the table
     hand = load_hand('sdh')
-    box = make_object(trimesh.creation.box(extents=(0.06, 0.05, 0.12)), mass=0.15, id='box')
-    for obj in (can, box):
+    bottle = make_object(trimesh.creation.cylinder(radius=0.035, height=0.2, sections=32),
+                         mass=0.3, id='tall_can')
+    box = make_object(trimesh.creation.box(extents=(0.06, 0.05, 0.16)), mass=0.15, id='box')
+    for obj in (bottle, box):
         cand, o = top(obj, hand)
         r = close_candidate(obj, hand, cand, o)
         assert r.status == 'ok', obj.id
@@ -159,12 +163,26 @@ def test_a_hand_trapped_inside_is_in_collision():
 
 
 def test_closure_does_not_depend_on_what_closed_before(can, cube):
-    hand = load_hand('sdh')
+    hand = load_hand('barrett')
     cand, o = top(can, hand)
     a = close_candidate(can, hand, cand, o)
-    barrett = load_hand('barrett')
-    close_candidate(can, barrett, side(can, barrett)[0], o)
+    close_candidate(can, hand, side(can, hand)[0], o)
+    close_candidate(cube, load_hand('sdh'), top(cube, load_hand('sdh'))[0], 0)
     close_candidate(cube, hand, top(cube, hand)[0], 0)
     b = close_candidate(can, hand, cand, o)
+    assert a.status == b.status == 'ok'
     assert np.array_equal(a.grasp.joint_positions, b.grasp.joint_positions)
     assert np.array_equal(a.metrics.values, b.metrics.values, equal_nan=True)
+
+
+def test_fingers_that_reach_the_table_stall_on_it():
+    # from above a 5.6 cm lemon the Barrett's fingers wrap below its equator, down to the table
+    from graspq_core.objects import load_object
+    lemon = load_object('lemon')
+    hand = load_hand('barrett')
+    cand, o = top(lemon, hand, standoff=0.01)
+    r = close_candidate(lemon, hand, cand, o)
+    world = closure_world(lemon, hand)
+    touching = pb.getContactPoints(world.hand_body, world.table, physicsClientId=world.client)
+    assert touching and min(c[8] for c in touching) > -0.005   # on the table, not through it
+    assert r.status in ('ok', 'no_contact')

@@ -25,7 +25,8 @@ def table(tmp_path_factory, scenes):
         for i, standoff in enumerate((0.01, 0.03)):
             cand = top_down_candidate(scene.world, orientation, standoff=standoff,
                                       candidate_id=f'hand-made-{i}')
-            writer.writerow(candidate_row(cand, close_candidate(scene.obj, 'barrett', cand)))
+            writer.writerow(candidate_row(cand, close_candidate(scene.obj, 'barrett', cand,
+                                                                orientation)))
     return path, orientation
 
 
@@ -148,14 +149,13 @@ def test_killed_campaign_leaves_readable_outputs_and_resumes(table, tmp_path):
     assert {t.try_id for t in read_tries(tmp_path / 'bag')} <= {r['try_id'] for r in final}
 
 
-def test_table_candidates_carry_the_static_closed_joints(table):
+def test_table_candidates_carry_their_resting_pose(table):
     from graspq_core.execution.campaign import candidates_from_table
     from graspq_core.hands import load_hand
-    path, _ = table
+    path, orientation = table
     entries = candidates_from_table(path, load_hand('barrett'))
-    closed = entries[0][0].closed_joints
-    assert set(closed) >= {'f1_med_joint', 'f2_med_joint', 'f3_med_joint'}
-    assert closed['f1_med_joint'] > 0.3  # closed on the box, not the open preshape
+    assert [e[0].orientation_id for e in entries] == [orientation, orientation]
+    assert all(np.isfinite(e[1]['QA1']) for e in entries)
 
 
 def test_a_campaign_that_executes_nothing_says_why(table, tmp_path):

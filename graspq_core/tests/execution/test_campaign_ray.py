@@ -34,7 +34,8 @@ def table(tmp_path_factory, scenes):
         for i, standoff in enumerate((0.01, 0.03)):
             cand = top_down_candidate(scene.world, orientation, standoff=standoff,
                                       candidate_id=f'hand-made-{i}')
-            writer.writerow(candidate_row(cand, close_candidate(scene.obj, 'barrett', cand)))
+            writer.writerow(candidate_row(cand, close_candidate(scene.obj, 'barrett', cand,
+                                                                orientation)))
     return path, orientation
 
 

@@ -179,29 +179,9 @@ def test_large_objects_are_lifted_25_cm(scenes):
     assert lift_height(toaster, scene.world.cfg) == pytest.approx(0.25)
 
 
-def _closed(obj, cand):
-    from graspq_core.closure import close_candidate
-    grasp = close_candidate(obj, 'barrett', cand).grasp
-    return dict(zip(grasp.joint_names, map(float, grasp.joint_positions)))
-
-
-def test_finger_sweep_into_the_table_is_infeasible(scenes):
-    from graspq_core.execution.feasibility import feasible
-    # the static closure has no table: on the 5.6 cm lemon a top-down Barrett closure wraps the
-    # fingers below the table top; on the 12 cm box they stop on its sides well above it
-    for object_id, expected in (('box', 'ok'), ('lemon', 'table_collision')):
-        scene = scenes(object_id)
-        orientation = upright_orientation(scene.obj)
-        cand = top_down_candidate(scene.world, orientation, standoff=0.01)
-        grasp = scene.world.resting_pose(orientation) @ cand.pose.matrix()
-        closed = _closed(scene.obj, cand)
-        assert feasible(scene.world, scene.kin, grasp, cand.preshape)[0] == 'ok'
-        assert feasible(scene.world, scene.kin, grasp, cand.preshape, closed=closed)[0] == expected
-
-
 def test_stalled_fingers_keep_squeezing(power):
     from graspq_core.closure import ClosureSettings, close_hand
-    from graspq_core.execution.sim_robot import keep_squeezing
+    from graspq_core.closure import keep_squeezing
     scene, cand, orientation = power
     world, mh = scene.world, scene.world.mhand
     world.restore_rest(orientation)

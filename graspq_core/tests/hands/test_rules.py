@@ -72,6 +72,11 @@ def test_sdh_rotation_is_mirrored_and_joints_close_independently(client):
     for q, _ in trace:
         assert q[k] == pytest.approx(q[f2], abs=1e-3)
         assert q[k] == pytest.approx(np.pi / 3, abs=1e-3)
+    # fully closed at rotation pi/3 the fingers meet at the palm centre and stall on each other
+    # (self-collision); at rotation 0 the thumb passes between the two fingers: every joint closes
+    # on its own to its limit
+    pb.removeBody(hb.body, physicsClientId=client)
+    hand, hb, q0, trace = _free_close('sdh', client, 0)
     q_end = trace[-1][0]
     for joint in ('f1_prox_joint', 'f1_dist_joint', 'thumb_prox_joint', 'thumb_dist_joint'):
         assert q_end[names.index(joint)] == pytest.approx(np.pi / 2, abs=0.03)

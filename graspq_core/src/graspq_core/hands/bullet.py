@@ -11,6 +11,13 @@ from graspq_core.hands.model import pybullet_joint_index
 from graspq_core.hands.rules import build_motors
 
 
+#: Fingers collide with each other (pybullet's default is no self-collision: fingers that closed
+#: past each other interpenetrated, and the SDH wrapped small objects it cannot wrap); a link never
+#: collides with the links it hangs from (palm and its own finger's links), as in a real hand's
+#: joints.
+SELF_COLLISION = pb.URDF_USE_SELF_COLLISION | pb.URDF_USE_SELF_COLLISION_EXCLUDE_ALL_PARENTS
+
+
 class HandBody:
     """A hand model as a fixed-base pybullet multibody.
 
@@ -22,8 +29,10 @@ class HandBody:
 
     def __init__(self, hand, client):
         body = pb.loadURDF(str(hand.urdf_path), useFixedBase=True, physicsClientId=client,
-                           flags=pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_USE_IMPLICIT_CYLINDER)
+                           flags=pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_USE_IMPLICIT_CYLINDER
+                           | SELF_COLLISION)
         self._attach(hand, body, client)
+        exclude_pairs(self)
         friction = hand.friction
         for link in [-1] + list(range(pb.getNumJoints(self.body, physicsClientId=client))):
             pb.changeDynamics(self.body, link, lateralFriction=friction, restitution=0.0,
@@ -87,3 +96,13 @@ class HandBody:
         """(n_joints,) float, current joint values in ``names`` order."""
         states = pb.getJointStates(self.body, self.joint_ids.tolist(), physicsClientId=self.client)
         return np.array([s[0] for s in states])
+
+
+def exclude_pairs(hb):
+    """Turn off collisions between the link pairs the hand's ``self_collision_exclude`` lists
+    (fingers that pass beside each other on the real hand, closer than Bullet's contact margin)."""
+    index = {name: link for link, name in hb.link_names.items()}
+    for a, b in hb.hand.description.get('self_collision_exclude', []) or []:
+        if a in index and b in index:
+            pb.setCollisionFilterPair(hb.body, hb.body, index[a], index[b], 0,
+                                      physicsClientId=hb.client)

@@ -43,7 +43,7 @@ from graspq_core.simulation.config import load_config
 from graspq_core.simulation.mount import (ARM_JOINTS, FLANGE_LINK, arm_urdf_path, combined_urdf,
                                          mount_matrix)
 from graspq_core.hands import load_hand
-from graspq_core.hands.bullet import HandBody
+from graspq_core.hands.bullet import SELF_COLLISION, HandBody, exclude_pairs
 from graspq_core.hands.model import pybullet_joint_index
 
 TABLE_THICKNESS = 0.04
@@ -200,8 +200,10 @@ class World:
         if self.with_arm:
             self._load_arm()
         self.hand_body = pb.loadURDF(str(self.hand.urdf_path), useFixedBase=False,
-                                     flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=c)
+                                     flags=pb.URDF_USE_INERTIA_FROM_FILE | SELF_COLLISION,
+                                     physicsClientId=c)
         self.mhand = MountedHand(self.hand, self.hand_body, c)
+        exclude_pairs(self.mhand)
         self.hand_com = _inertial_offset(self.hand_body, c)
         mu = float(cfg.friction.hand_object)
         arm_links = range(-1, pb.getNumJoints(self.arm, physicsClientId=c)) if self.arm is not None \

@@ -95,6 +95,9 @@ def close(robot, state):
     robot.close_hand(state.q_open, float(p.close_max_time))
     at_close = robot.object_pose()
     record = state.record
+    # the experimental grasp is the grasp as closed: hand and object where they are now (the
+    # object may have moved while the fingers closed), contacts in the object frame now
+    record.true_object_pose = Pose.from_matrix(at_close)
     record.hand_pose = Pose.from_matrix(robot.hand_pose())
     contacts, joints, record.joint_positions = robot.grasp_state(at_close)
     record.contacts = contacts

@@ -4,6 +4,18 @@ title: BarrettHand BH8-282
 urdf: hand.urdf
 palm_offset: 0.0784        # mounting face -> top of the palm plate collision box, along +z
 friction: 0.4              # thesis mu; lateral friction of hand links and object in the closure
+# F3 (centred, 23 mm wide) closes between F1 and F2 (their centres +-25 mm apart at spread 0): 2 mm
+# of clearance on each side on the real hand, less than Bullet's contact margin, so the
+# interleaving pairs do not collide (all other finger pairs do)
+self_collision_exclude:
+  - [f3_med, f1_med]
+  - [f3_med, f2_med]
+  - [f3_med, f1_dist]
+  - [f3_med, f2_dist]
+  - [f3_dist, f1_med]
+  - [f3_dist, f2_med]
+  - [f3_dist, f1_dist]
+  - [f3_dist, f2_dist]
 mimic:                     # follower: [leader, multiplier]; one spread motor turns both fingers
   f2_spread: [f1_spread, 1.0]
 preshapes:                 # thesis H_J: spread 0, pi/4, pi/2, 3pi/4; flexion fully open

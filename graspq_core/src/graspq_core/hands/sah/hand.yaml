@@ -13,10 +13,13 @@ mimic:                     # distal geared 1:1 to the medial (DLR Hand II data s
 # H_J for this hand (a choice, thesis 3.4 leaves it per hand): the thumb opposed (pi/2) or half
 # opposed (pi/4), the fingers together or spread 15 deg outwards, pre-flexed 0.3 rad at the
 # proximal; the thumb straight (pre-flexed, it leans over the palm centre and blocks the object).
+# The opposed thumb is extended to its proximal limit (-55 deg, DLR Hand II data sheet): straight
+# up it stood 15.5 cm out of the palm, touched first on the approach and left the object ahead of
+# every finger (21 of 24 no-contact closures on the bottle, REPORT of issue 12).
 preshapes:
-  - {thumb_opp_joint: 1.570796, thumb_prox_joint: 0.0, thumb_med_joint: 0.0,
+  - {thumb_opp_joint: 1.570796, thumb_prox_joint: -0.959931, thumb_med_joint: 0.0,
      index_prox_joint: 0.3, middle_prox_joint: 0.3, ring_prox_joint: 0.3}
-  - {thumb_opp_joint: 1.570796, thumb_prox_joint: 0.0, thumb_med_joint: 0.0,
+  - {thumb_opp_joint: 1.570796, thumb_prox_joint: -0.959931, thumb_med_joint: 0.0,
      index_prox_joint: 0.3, middle_prox_joint: 0.3, ring_prox_joint: 0.3,
      index_abd_joint: -0.261799, ring_abd_joint: 0.261799}
   - {thumb_opp_joint: 0.785398, thumb_prox_joint: 0.0, thumb_med_joint: 0.0,
@@ -99,4 +102,4 @@ parameters:                # design parameters for `graspq hands sweep` (hands/v
       - {link: thumb_prox, element: inertial, field: xyz, index: 0, scale: 0.5}
 constants:                 # recompute with `graspq hands constants sah --write`
   area_max: 0.0199198
-  volume_max: 0.172378
+  volume_max: 0.131113

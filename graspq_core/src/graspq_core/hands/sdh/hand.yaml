@@ -7,17 +7,21 @@ friction: 0.4
 mimic:                     # one rotation axis turns fingers 1 and 2 in opposite senses
   f2_rot_joint: [knuckle_joint, 1.0]
 # thesis H_J asks rotation 0, pi/4, pi/2, 3pi/4; the SDH axis stops at pi/2, so the same four steps
-# are spread over its range (0, pi/6, pi/3, pi/2). Fingers open as the SDH's own cylindrical preset
-# (proximal -30 deg, distal +30 deg: straight distal links parallel to the approach).
+# are spread over its range (0, pi/6, pi/3, pi/2). Fingers: proximal opened to -75 deg (the widest
+# opening of the SDH's own grip presets, parallel / centrical at p = 0), distal straight (0, the
+# thesis's "others all-zero"). The earlier cylindrical-preset opening (-30 / +30 deg) put the
+# fingertips 15.8 cm ahead of the palm: the contact approach stopped at a fingertip touch and the
+# backed-off fingers closed in front of the object (62 % no contact on bottle / box / cylinder,
+# REPORT of issue 12); all-zero leaves a 3 cm gap between thumb and fingers (no contact at all).
 preshapes:
-  - {knuckle_joint: 0.0, f1_prox_joint: -0.523599, f2_prox_joint: -0.523599, thumb_prox_joint: -0.523599,
-     f1_dist_joint: 0.523599, f2_dist_joint: 0.523599, thumb_dist_joint: 0.523599}
-  - {knuckle_joint: 0.523599, f1_prox_joint: -0.523599, f2_prox_joint: -0.523599, thumb_prox_joint: -0.523599,
-     f1_dist_joint: 0.523599, f2_dist_joint: 0.523599, thumb_dist_joint: 0.523599}
-  - {knuckle_joint: 1.047198, f1_prox_joint: -0.523599, f2_prox_joint: -0.523599, thumb_prox_joint: -0.523599,
-     f1_dist_joint: 0.523599, f2_dist_joint: 0.523599, thumb_dist_joint: 0.523599}
-  - {knuckle_joint: 1.570796, f1_prox_joint: -0.523599, f2_prox_joint: -0.523599, thumb_prox_joint: -0.523599,
-     f1_dist_joint: 0.523599, f2_dist_joint: 0.523599, thumb_dist_joint: 0.523599}
+  - {knuckle_joint: 0.0, f1_prox_joint: -1.308997, f2_prox_joint: -1.308997, thumb_prox_joint: -1.308997,
+     f1_dist_joint: 0.0, f2_dist_joint: 0.0, thumb_dist_joint: 0.0}
+  - {knuckle_joint: 0.523599, f1_prox_joint: -1.308997, f2_prox_joint: -1.308997, thumb_prox_joint: -1.308997,
+     f1_dist_joint: 0.0, f2_dist_joint: 0.0, thumb_dist_joint: 0.0}
+  - {knuckle_joint: 1.047198, f1_prox_joint: -1.308997, f2_prox_joint: -1.308997, thumb_prox_joint: -1.308997,
+     f1_dist_joint: 0.0, f2_dist_joint: 0.0, thumb_dist_joint: 0.0}
+  - {knuckle_joint: 1.570796, f1_prox_joint: -1.308997, f2_prox_joint: -1.308997, thumb_prox_joint: -1.308997,
+     f1_dist_joint: 0.0, f2_dist_joint: 0.0, thumb_dist_joint: 0.0}
 open:                      # fully opened hand (fingers flat in the palm plane) used for area_max
   f1_prox_joint: -1.570796
   f2_prox_joint: -1.570796
@@ -43,4 +47,4 @@ fingers:
   thumb: {links: [thumb_base, thumb_prox, thumb_dist], tip: [0.0, 0.0, 0.0665]}
 constants:                 # recompute with `graspq hands constants sdh`
   area_max: 0.0474428
-  volume_max: 0.0533275
+  volume_max: 0.0817364
