@@ -76,7 +76,8 @@ def test_installed_node_runs_through_graspq_run(spawn, ros_env):
     assert path.endswith(os.path.join('install', 'graspq_nodes', 'lib', 'graspq_nodes',
                                       'object_tracker'))
     proc = spawn([graspq_exe(), 'run', 'graspq_nodes', 'object_tracker', '--ros-args',
-                  '-p', 'rate_hz:=20.0', '-p', 'frame_id:=base_link'], 'tracker')
+                  '-p', 'rate_hz:=20.0', '-p', 'frame_id:=base_link',
+                  '-p', "ground_truth_topic:=''"], 'tracker')
     rclpy.init()
     try:
         node = rclpy.create_node('tracker_probe')
@@ -89,7 +90,7 @@ def test_installed_node_runs_through_graspq_run(spawn, ros_env):
 
         assert wait_for(spin_until_three, 30), proc.output()
         assert received[0].header.frame_id == 'base_link'
-        assert abs(received[0].pose.position.x - 0.6) < 0.05  # default pose + mm noise
+        assert abs(received[0].pose.position.x - 0.5) < 0.05  # static pose + mm noise
         assert received[0].pose.position.x != received[1].pose.position.x  # noisy
         node.destroy_node()
     finally:

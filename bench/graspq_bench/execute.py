@@ -8,14 +8,14 @@ import json
 import time
 
 
-def measure(seconds=10.0, hand='barrett', object_id='box', record_stream=True, seed=0):
+def measure(seconds=10.0, hand='barrett', object_id='box', record_stream=True, seed=0, config=None):
     """Run tries for about ``seconds`` of wall time after one warm-up try.
 
     Returns
     -------
     dict: tries, sim_s (per try, mean), wall_s and cpu_s (per try, mean), sim_per_wall,
     sim_per_cpu (the one-core figure when other processes share the machine), tries_per_hour,
-    steps_per_s, setup_s, scores
+    steps_per_s, setup_s, scores; ``config``: overrides of the simulation config
     """
     import numpy as np
 
@@ -27,7 +27,7 @@ def measure(seconds=10.0, hand='barrett', object_id='box', record_stream=True, s
 
     t0 = time.perf_counter()
     obj = load_object(object_id, variant='light')
-    world = World.create(obj, hand)
+    world = World.create(obj, hand, config)
     kin = ArmKinematics(world.urdf_path, world.cfg.arm)
     orientation = upright_orientation(obj)
     cand = top_down_candidate(world, orientation)
@@ -58,7 +58,9 @@ def measure(seconds=10.0, hand='barrett', object_id='box', record_stream=True, s
 
 def run(args):
     seconds = args.seconds or 10.0
-    results = [measure(seconds / 2, record_stream=True), measure(seconds / 2, record_stream=False)]
+    config = json.loads(args.set) if args.set else None
+    results = [measure(seconds / 2, record_stream=True, config=config),
+               measure(seconds / 2, record_stream=False, config=config)]
     if args.json:
         print(json.dumps(results))
         return 0
@@ -70,3 +72,9 @@ def run(args):
               f'{r["tries_per_hour"]:.0f} tries/hour on one core ({r["steps_per_s"]:.0f} steps/s; '
               f'setup {r["setup_s"]:.1f} s; target >= 30 x)')
     return 0
+
+
+def add_arguments(p):
+    p.add_argument('--set', default=None,
+                   help='JSON overrides of the simulation config, e.g. '
+                        '{"physics": {"solver_iterations": 300}}')

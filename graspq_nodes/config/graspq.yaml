@@ -5,7 +5,7 @@ object_tracker:
     rate_hz: 10.0
     frame_id: world
     object_id: bottle
-    position: [0.6, 0.0, 0.0]          # m, static ground truth until the simulation publishes one
+    position: [0.5, 0.0, 0.3]          # m, static ground truth, only with ground_truth_topic: ''
     orientation: [0.0, 0.0, 0.0, 1.0]
     position_noise: 0.003               # m per axis (depth tracker, thesis 3.6)
     orientation_noise: 0.02             # rad per axis

@@ -45,7 +45,6 @@ def close_hand(hb, q0, settings, trace=None):
         ((n_joints,) float, the last motor command: position targets, torque limits), 'driving'
         ((n_joints,) bool, driven by its motor's last stage, not merely held)
     """
-    client = hb.client
     dt = settings.dt
     motors = _compile_motors(hb)
     n = len(q0)
@@ -75,7 +74,7 @@ def close_hand(hb, q0, settings, trace=None):
         targets[driven] = np.minimum(start[driven] + ratio[driven] * advance[owner[driven]],
                                      upper[driven])
         hb.command(targets, forces)
-        pb.stepSimulation(physicsClientId=client)
+        hb.step()
         steps += 1
         if settle >= 0:
             settle -= 1
@@ -132,16 +131,11 @@ def keep_squeezing(mh, closed):
 
     Parameters
     ----------
-    mh : a hand body (``command``, ``upper``; optional ``pre_step`` hook), just closed
+    mh : a hand body (``command``, ``upper``), just closed
     closed : dict, :func:`close_hand`'s info ('targets', 'forces': its last command; 'driving')
     """
     targets = np.array(closed['targets'], dtype=float)
     forces = np.array(closed['forces'], dtype=float)
     pushing = np.asarray(closed['driving'], bool)
     targets[pushing] = mh.upper[pushing]
-    hook = getattr(mh, 'pre_step', None)
-    mh.pre_step = None  # no step follows here: the object's weight is not due yet
-    try:
-        mh.command(targets, forces)
-    finally:
-        mh.pre_step = hook
+    mh.command(targets, forces)

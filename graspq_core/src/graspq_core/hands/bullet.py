@@ -92,6 +92,10 @@ class HandBody:
                                      velocityGains=[1.0] * len(targets),
                                      physicsClientId=self.client)
 
+    def step(self):
+        """One simulation step of the client (subclasses add what must precede a step)."""
+        pb.stepSimulation(physicsClientId=self.client)
+
     def positions(self):
         """(n_joints,) float, current joint values in ``names`` order."""
         states = pb.getJointStates(self.body, self.joint_ids.tolist(), physicsClientId=self.client)

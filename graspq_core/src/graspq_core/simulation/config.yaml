@@ -3,6 +3,7 @@
 physics:
   timestep: 0.004166666666666667   # 1/240 s, pybullet's default (BURG-toolkit: "should not be changed light-heartedly")
   solver_iterations: 100           # BURG-toolkit's 100; at 30, contacts sank 1.6 mm (p90 4.9) and ejected light objects (docs/fidelity.md)
+  solver_residual_threshold: 1.0e-7  # m/s, the solver stops early below this constraint velocity error (pybullet's default)
   gravity: 9.81
   compensate_robot_gravity: true   # gravity on the object only (docs/execution.md)
 friction:                          # pybullet multiplies the two bodies' coefficients: the values

@@ -100,7 +100,7 @@ def _inertial_offset(body, client, link=-1):
 
 class MountedHand(HandBody):
     """The hand body of the arm + hand model, driven like a :class:`HandBody` (which
-    :func:`graspq_core.closure.close_hand` uses); ``pre_step`` runs before every command."""
+    :func:`graspq_core.closure.close_hand` uses); ``pre_step`` runs before every :meth:`step`."""
 
     def __init__(self, hand, body, client):
         self._attach(hand, body, client)
@@ -123,12 +123,14 @@ class MountedHand(HandBody):
         self.command(q, np.full(len(q), self.hold_torque))
         return np.asarray(q, dtype=float)
 
-    def command(self, targets, forces):
-        """Position-control the hand joints; first run the world's pre-step hook (callers such as
-        :func:`graspq_core.closure.close_hand` step pybullet right after commanding)."""
+    def step(self):
+        """One simulation step, after the world's pre-step hook (the object's weight: an
+        external force lasts one step, so it is applied here and nowhere else; applied on a
+        command it piled up over commands that no step followed, and the next closure started
+        with a history-dependent push)."""
         if self.pre_step is not None:
             self.pre_step()
-        super().command(targets, forces)
+        pb.stepSimulation(physicsClientId=self.client)
 
 
 class World:
@@ -189,6 +191,12 @@ class World:
         pb.setGravity(0, 0, gravity, physicsClientId=c)
         pb.setPhysicsEngineParameter(fixedTimeStep=self.dt,
                                      numSolverIterations=int(cfg.physics.solver_iterations),
+                                     solverResidualThreshold=float(
+                                         cfg.physics.get('solver_residual_threshold', 1e-7)),
+                                     # sorted overlapping pairs: the solver visits contacts in
+                                     # the same order whatever this client simulated before, so
+                                     # a restored state replays exactly
+                                     deterministicOverlappingPairs=1,
                                      physicsClientId=c)
         self.plane = pb.loadURDF(os.path.join(pybullet_data.getDataPath(), 'plane.urdf'),
                                  physicsClientId=c)
