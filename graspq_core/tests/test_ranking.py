@@ -85,6 +85,10 @@ def test_reachable_only_keeps_grasps_the_executor_can_start(pipeline, predictor)
         assert g.reach.reason == 'ok' and g.reach.q_grasp.shape == (7,)
         assert feasible(checker.world, checker.kin, g.reach.grasp, g.candidate.preshape,
                         lift=checker.lift)[0] == 'ok'
+        # what is checked and executed is the pose the closure closed from (the approach stops
+        # at the first touch of any link, often centimetres before the generator's pose)
+        assert np.allclose(g.candidate.pose.matrix(), g.closure.grasp.hand_pose.matrix())
+        assert np.allclose(g.reach.grasp, pose.matrix() @ g.closure.grasp.hand_pose.matrix())
     # the model sees where gravity points in the object frame and the object's mass
     from graspq_core.simulation.world import gravity_in_object
     assert np.allclose([full.context[f'gravity_{a}'] for a in 'xyz'],

@@ -8,7 +8,7 @@ hands in its own pybullet client, so concurrent requests do not share simulation
 import math
 import threading
 from collections import Counter
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pybullet as pb
@@ -146,7 +146,6 @@ class GraspPipeline:
         reused, missing ones closed on all cores and stored
         (:func:`graspq_core.grasp_tables.closures`); without tables, :meth:`evaluate`. Returns
         list[closure.ClosureResult] (copies)."""
-        from dataclasses import replace
         from graspq_core.grasp_tables import closures
         if not self.tables:
             return self.evaluate(object_id, candidates, orientation_id=orientation_id)
@@ -262,7 +261,7 @@ class GraspPipeline:
             if r.status != 'ok' or r.metrics is None:
                 dropped[r.status if r.status != 'ok' else 'no_metrics'] += 1
                 continue
-            usable.append((c, r))
+            usable.append((executable(c, r), r))
         obj = self.object(object_id)
         context = ranking_context(obj, object_pose, object_mass)
         rows = [{**r.metrics.raw, 'force_closure': r.metrics.force_closure, **context}
@@ -289,6 +288,17 @@ class GraspPipeline:
             ranked.append(RankedGrasp(len(ranked) + 1, c, r, predictions[i], reach))
         return Ranking(ranked, len(candidates), len(usable) - unreachable, dict(dropped),
                        context)
+
+
+def executable(candidate, closure):
+    """The candidate as its closure closed it: the closure approaches from behind until the hand
+    touches and backs off by the standoff, so the pose it closed from (``closure.grasp.hand_pose``,
+    object frame) is the one whose metrics the ranking predicts from, hence the one to check for
+    reachability and to execute."""
+    grasp = closure.grasp
+    if grasp is None or grasp.hand_pose is None:
+        return candidate
+    return replace(candidate, pose=grasp.hand_pose)
 
 
 def ranking_context(obj, object_pose=None, object_mass=None):
