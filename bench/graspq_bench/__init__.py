@@ -21,4 +21,5 @@ BENCHES = {
     'tables': 'tables',
     'fidelity': 'fidelity',
     'engine': 'engine',
+    'ranking': 'ranking',
 }
