@@ -59,11 +59,19 @@ def test_load_errors(tmp_path):
 
 def test_signals_dimensions(syn_table):
     dims = {name: datasets.feature_matrix(syn_table, name).shape[1] for name in datasets.SIGNALS}
-    assert dims == {'QM': 7, 'QMO': 9, 'QMG': 10, 'QMOG': 12}
+    assert dims == {'QM': 7, 'QMO': 9, 'QMG': 10, 'QMOG': 12, 'QFOG': 16}
     X = datasets.feature_matrix(syn_table, 'QM', source='candidate')
     assert np.allclose(X[:, 0], syn_table['cand_QA1'])
     with pytest.raises(InputError):
         datasets.feature_matrix(syn_table, 'QX')
+
+
+def test_candidate_force_closure_comes_from_the_candidate_qc1(syn_table):
+    X = datasets.feature_matrix(syn_table, 'QFOG', source='candidate')
+    fc = datasets.feature_names('QFOG').index('force_closure')
+    assert np.array_equal(X[:, fc], (syn_table['cand_QC1'] > 0).astype(float))
+    try_fc = datasets.feature_matrix(syn_table, 'QFOG', source='try')[:, fc]
+    assert np.array_equal(try_fc, syn_table['force_closure'].astype(float))
 
 
 def test_nan_metrics_are_kept(syn_table):

@@ -84,6 +84,18 @@ def test_candidate_source_and_context_signal(syn_table):
     assert p.model_info_['binary']['classifier'] == 'naive_bayes'
 
 
+def test_ranking_rows_feed_a_force_closure_model(syn_table):
+    sub = syn_table[syn_table['object_id'].isin(['syn_obj_00', 'syn_obj_01', 'syn_obj_02'])]
+    p = GraspSuccessPredictor(classifier='logreg', features='QFOG', source='candidate',
+                              grid='none', n_splits=3).fit(sub)
+    # what the ranking passes: the closure's raw metrics, force_closure and the context
+    row = sub.iloc[0]
+    grasp = {**{m: row[f'cand_{m}'] for m in datasets.METRIC_NAMES},
+             'force_closure': bool(row['cand_QC1'] > 0),
+             **{c: row[c] for c in datasets.OBJECT_FEATURES + datasets.GRAVITY_FEATURES}}
+    assert np.allclose(p.predict_proba(grasp), p.predict_proba(sub.iloc[[0]]))
+
+
 def test_auto_chooses_among_candidates(syn_table):
     sub = syn_table[syn_table['object_id'].isin(['syn_obj_00', 'syn_obj_01', 'syn_obj_02'])]
     p = GraspSuccessPredictor(classifier='auto', candidates=('naive_bayes', 'tree'), grid='small',

@@ -1,6 +1,7 @@
 import json
 import os
 
+from graspq_core.learning import datasets
 from graspq_core.learning.report import markdown_table, write_report
 
 
@@ -21,5 +22,5 @@ def test_write_report_small(syn_table, fitted_predictor, tmp_path):
     assert 'SYNTHETIC' not in text  # syn_table is in memory, not from a marked directory
     assert '## Model comparison: success (binary)' in text and '| tree |' in text
     assert json.load(open(os.path.join(out, 'report.json')))['split'] == 'objects'
-    assert len(results['ablation'][0]) == 5  # classifier + four signals
+    assert len(results['ablation'][0]) == 1 + len(datasets.SIGNALS)  # classifier + signals
     assert [r['classifier'] for r in results['comparison']['three']] == ['tree', 'knn']

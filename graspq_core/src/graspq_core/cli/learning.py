@@ -116,7 +116,7 @@ def register(subparsers):
     p.add_argument('--seed', type=int, default=0)
     p.add_argument('--classifier', default='auto',
                    help="zoo classifier name or 'auto' (best by grouped CV; default)")
-    p.add_argument('--features', default='QM', choices=('QM', 'QMO', 'QMG', 'QMOG'))
+    p.add_argument('--features', default='QM', choices=('QM', 'QMO', 'QMG', 'QMOG', 'QFOG'))
     p.add_argument('--source', default='try', choices=('try', 'candidate'),
                    help='metrics of the executed grasp (try) or of the candidate')
     p.add_argument('--label-by', default='group_id', choices=('group_id', 'cluster_id'))

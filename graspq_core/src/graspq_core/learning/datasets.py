@@ -9,7 +9,8 @@ Views (all drop UNKNOWN tries, which carry no outcome, thesis footnote 2):
 - **OGS** one table per gravity vector, named like the thesis (``OGS-Z`` for (0, 0, -1)).
 
 Signals: QM (the seven independent metrics), QMO (+ object volume, mass), QMG (+ gravity vector),
-QMOG (all twelve). Metrics may be NaN (undefined for a grasp); the classifiers impute them inside
+QMOG (all twelve); QFOG (all ten metrics, force closure, object and gravity: sixteen; QC1 and
+force closure are what the thesis ranks by, and both are known before execution). Metrics may be NaN (undefined for a grasp); the classifiers impute them inside
 their pipelines (median of the training data, :mod:`graspq_core.learning.zoo`), so a table with NaN
 metrics is valid input.
 """
@@ -31,6 +32,7 @@ SIGNALS = {
     'QMO': QM + OBJECT_FEATURES,
     'QMG': QM + GRAVITY_FEATURES,
     'QMOG': QM + OBJECT_FEATURES + GRAVITY_FEATURES,
+    'QFOG': METRIC_NAMES + ('force_closure',) + OBJECT_FEATURES + GRAVITY_FEATURES,
 }
 ID_COLUMNS = ('try_id', 'cluster_id', 'group_id', 'candidate_id', 'object_id', 'hand')
 REQUIRED = ID_COLUMNS + ('score',) + OBJECT_FEATURES + GRAVITY_FEATURES + QM
@@ -137,12 +139,24 @@ def feature_matrix(table, features='QM', source='try'):
     if source not in ('try', 'candidate'):
         raise InputError(f"source must be 'try' or 'candidate', got {source!r}")
     columns = []
+    table = with_candidate_force_closure(table)
     for name in names:
-        column = f'cand_{name}' if source == 'candidate' and name in METRIC_NAMES else name
+        candidate = source == 'candidate' and (name in METRIC_NAMES or name == 'force_closure')
+        column = f'cand_{name}' if candidate else name
         if column not in table.columns:
             raise InputError(f'try table has no column {column}')
         columns.append(column)
     return table[columns].apply(pd.to_numeric, errors='coerce').to_numpy(dtype=float)
+
+
+def with_candidate_force_closure(table):
+    """``table`` with a ``cand_force_closure`` column (1.0 / 0.0; NaN where the candidate's QC1
+    is undefined) derived from ``cand_QC1`` when it has none: QC1 > 0 exactly when the origin is
+    strictly inside the wrench hull (:func:`graspq_core.metrics.wrench_space.wrench_hull`)."""
+    if 'cand_force_closure' in table.columns or 'cand_QC1' not in table.columns:
+        return table
+    qc1 = pd.to_numeric(table['cand_QC1'], errors='coerce')
+    return table.assign(cand_force_closure=(qc1 > 0).astype(float).where(qc1.notna()))
 
 
 def average_grasps(table):

@@ -168,6 +168,7 @@ class GraspSuccessPredictor(BaseEstimator):
         if isinstance(X, dict):
             X = [X]
         if isinstance(X, pd.DataFrame):
+            X = datasets.with_candidate_force_closure(X)
             columns = {}
             for name in self.features_:
                 # a try table has both: a candidate-metric model must read cand_*
