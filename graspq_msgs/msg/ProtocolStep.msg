@@ -10,4 +10,6 @@ uint8 HOLD=7
 uint8 PLACE=8
 uint8 OPEN=9
 uint8 RETURN=10
+# optional, between HOLD and PLACE: forces along six directions (protocol.disturbance)
+uint8 DISTURB=11
 uint8 value

@@ -30,8 +30,9 @@ UNLABELED = 'UNLABELED'
 GRASP_CLASSES = (UNLABELED, ROBUST, FRAGILE, FUTILE)
 
 #: Protocol steps (thesis 5.5.2), the numbers of graspq_msgs/ProtocolStep.
+#: DISTURB (optional, ``protocol.disturbance``) runs between HOLD and PLACE.
 PROTOCOL_STEPS = ('NONE', 'INITIAL_POSE', 'ESTIMATE_POSE', 'CHECK_FEASIBLE', 'APPROACH', 'CLOSE',
-                  'LIFT', 'HOLD', 'PLACE', 'OPEN', 'RETURN')
+                  'LIFT', 'HOLD', 'PLACE', 'OPEN', 'RETURN', 'DISTURB')
 
 
 def cluster_id(candidate_id, orientation_id, variant):

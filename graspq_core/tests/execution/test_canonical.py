@@ -52,22 +52,27 @@ FINGERTIP = {'barrett': {'roll': 0.0, 'preshape_index': 0, 'standoff': 0.06},
 class CanWorld:
     """A noise-free world of an upright can of ``mass`` kg and a hand, with its kinematics."""
 
-    def __init__(self, hand, mass):
+    def __init__(self, hand, mass, protocol=None):
         mesh = trimesh.creation.cylinder(radius=0.035, height=0.2, sections=48)
         self.obj = make_object(mesh, mass=mass, id=f'can-{mass:g}kg')
-        self.world = World.create(self.obj, hand, NOISE_FREE)
+        self.world = World.create(self.obj, hand, {**NOISE_FREE, 'protocol': protocol or {}})
         self.kin = ArmKinematics(self.world.urdf_path, self.world.cfg.arm)
         self.orientation = upright_orientation(self.obj)
 
     def grasp(self, **side):
         """The static closure and the executed noise-free try of a side grasp."""
+        closed, tried = self.grasp_try(**side)
+        return closed, tried.record
+
+    def grasp_try(self, **side):
+        """The static closure and the TryResult of a side grasp."""
         candidate = side_candidate(self.world, self.orientation, 0.6, (0.0, -1.0), **side)
         closed = close_candidate(self.obj, self.world.hand, candidate, self.orientation)
         assert closed.status == 'ok', closed.info
         executed = dataclasses.replace(candidate, pose=closed.grasp.hand_pose)
-        record = run_try(self.world, self.kin, executed, self.orientation,
-                         np.random.default_rng(0), record_stream=False).record
-        return closed, record
+        tried = run_try(self.world, self.kin, executed, self.orientation,
+                        np.random.default_rng(0), record_stream=False)
+        return closed, tried
 
     def grip_ratio(self, contacts):
         """mu * sum(N) / (m g) of contacts read in the object frame of the upright can."""
@@ -123,6 +128,30 @@ def test_enveloping_grasp_repeats_exactly(cans, hand):
         [(c.link, c.force) for c in again[0].grasp.contacts]
     assert (first[1].score, first[1].reason, first[1].hold_time) == \
         (again[1].score, again[1].reason, again[1].hold_time)
+
+
+@pytest.mark.parametrize('hand', ['barrett', 'sdh'])
+def test_disturbance_step_pushes_in_six_directions(hand):
+    # an enveloping grip of 2 m g or more of friction resists a push of m g each way; 200 m g
+    # (30 kg-force on a 0.15 kg can) pulls it out of any grip of these hands
+    held = CanWorld(hand, LIGHT, {'disturbance': {'enabled': True}})
+    torn = CanWorld(hand, LIGHT, {'disturbance': {'enabled': True, 'force_factor': 200.0}})
+    try:
+        _, tried = held.grasp_try(**ENVELOPING[hand])
+        assert tried.steps.index('DISTURB') == tried.steps.index('HOLD') + 1
+        assert (tried.record.score, tried.record.last_step) == ('SUCCESS', 'RETURN')
+        _, tried = torn.grasp_try(**ENVELOPING[hand])
+        assert (tried.record.score, tried.record.reason, tried.record.last_step) == \
+            ('FAIL', 'dropped_on_disturbance', 'DISTURB')
+        assert not torn.world.disturbance.any()   # the push ends with the step
+    finally:
+        held.close()
+        torn.close()
+
+
+def test_the_default_protocol_has_no_disturbance(cans):
+    _, tried = cans('barrett', LIGHT).grasp_try(**ENVELOPING['barrett'])
+    assert 'DISTURB' not in tried.steps and tried.record.score == 'SUCCESS'
 
 
 @pytest.mark.parametrize('hand', sorted(FINGERTIP))

@@ -92,6 +92,14 @@ class Robot(ABC):
         """True when the hand (and, unless ``hand_only``, the arm) is within ``distance`` m of
         ``what`` ('object' or 'table')."""
 
+    def push_object(self, force):
+        """Apply ``force`` ((3,) float, N, world frame) to the object's centre of mass until the
+        next call (zeros: stop); the optional disturbance step. A real robot cannot push its
+        object on command: it raises InputError unless overridden."""
+        from graspq_core.errors import InputError
+        raise InputError(f'{type(self).__name__} cannot apply a disturbance force; '
+                         'turn protocol.disturbance.enabled off')
+
     # -- hand ------------------------------------------------------------------------------
     @abstractmethod
     def open_configuration(self, preshape):

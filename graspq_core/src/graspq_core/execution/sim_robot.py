@@ -105,6 +105,9 @@ class SimRobot(Robot):
     def arm_joints(self):
         return self.world.arm_positions()
 
+    def push_object(self, force):
+        self.world.disturbance = np.array(force, dtype=float).reshape(3)
+
     def touches(self, what, distance=0.0, hand_only=False):
         body = {'object': self.world.object_body, 'table': self.world.table}[what]
         return self.world.robot_touches(body, distance, hand_only)

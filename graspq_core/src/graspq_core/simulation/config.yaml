@@ -62,3 +62,8 @@ protocol:
   contact_distance: 0.002          # hand and object closer than this count as touching
   select_clearance: 0.01           # campaigns pick candidates this far clear of the table
   record_rate: 10.0                # Hz, time series of a try (poses, joints) for the bag
+  disturbance:                     # optional step after the hold (off: the thesis's ten steps)
+    enabled: false
+    force_factor: 1.0              # force = this x m g along +-x, +-y, +-z of the world in turn (GraspDataGen
+                                   # tugs 1 m g in 5 directions, 0.5 s each; DexGraspNet turns gravity 6 ways)
+    duration: 0.5                  # s per direction

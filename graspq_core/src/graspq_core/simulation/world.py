@@ -234,9 +234,13 @@ class World:
             self.hand_body, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], position, [0, 0, 0],
             parentFrameOrientation=quaternion, physicsClientId=c)
         self._load_object()
-        self._weight = [0.0, 0.0, -float(cfg.physics.gravity) * float(self.obj.mass)]
-        if self.compensated:
-            self.mhand.pre_step = self._object_weight
+        self._weight = np.array([0.0, 0.0, -float(cfg.physics.gravity) * float(self.obj.mass)])
+        if not self.compensated:
+            self._weight[:] = 0.0   # global gravity pulls the object already
+        #: (3,) float, N: an external force on the object's centre of mass besides its weight
+        #: (the protocol's optional disturbance), applied at every step until set back to zero
+        self.disturbance = np.zeros(3)
+        self.mhand.pre_step = self._object_forces
         self.park_robot()
         # every resting pose settles from this state, whatever ran in the world before
         self._initial = pb.saveState(physicsClientId=c)
@@ -373,9 +377,12 @@ class World:
                                                                 physicsClientId=self.client)
         return pose_matrix(position, quaternion) @ np.linalg.inv(self.com_offset)
 
-    def _object_weight(self):
+    def _object_forces(self):
+        force = self._weight + self.disturbance
+        if not force.any():
+            return
         com = pb.getBasePositionAndOrientation(self.object_body, physicsClientId=self.client)[0]
-        pb.applyExternalForce(self.object_body, -1, self._weight, com, pb.WORLD_FRAME,
+        pb.applyExternalForce(self.object_body, -1, force.tolist(), com, pb.WORLD_FRAME,
                               physicsClientId=self.client)
 
     # -- robot -----------------------------------------------------------------------------------
@@ -430,10 +437,10 @@ class World:
                             maxForce=float(self.cfg.mount.max_force), physicsClientId=self.client)
 
     def step(self, n=1):
-        """Advance the simulation by ``n`` steps (with the object's weight applied before each)."""
+        """Advance the simulation by ``n`` steps (the object's weight, when gravity is compensated,
+        and its :attr:`disturbance` applied before each)."""
         for _ in range(int(n)):
-            if self.compensated:
-                self._object_weight()
+            self._object_forces()
             pb.stepSimulation(physicsClientId=self.client)
             self.steps += 1
             if self.recorder is not None and self.steps % self.record_every == 0:

@@ -1,7 +1,8 @@
 """The ten-step lift protocol of thesis 5.5.2: one try of a candidate, against a robot.
 
 Steps (``constants.PROTOCOL_STEPS``): INITIAL_POSE, ESTIMATE_POSE, CHECK_FEASIBLE, APPROACH,
-CLOSE, LIFT, HOLD, PLACE, OPEN, RETURN, one function each in :mod:`.steps`. Every try ends with a
+CLOSE, LIFT, HOLD, (DISTURB, optional: ``protocol.disturbance``), PLACE, OPEN, RETURN, one
+function each in :mod:`.steps`. Every try ends with a
 score (SUCCESS, FAIL, or UNKNOWN = Not valid), the step its outcome was decided at (``last_step``;
 RETURN for a try that ran through) and a reason code from :data:`REASONS`. The steps talk to a
 :class:`~graspq_core.execution.robot.Robot`; :func:`run_try` runs them on the simulated one.
@@ -107,6 +108,11 @@ def _new_state(robot, candidate, orientation_id, rng, try_index, ids):
                         candidate.preshape), start_clock=robot.clock)
 
 
+def _disturbance_on(cfg):
+    d = getattr(cfg.protocol, 'disturbance', None)
+    return bool(d is not None and d.enabled)
+
+
 def _run(robot, state, on_step, cancel, estimate_pose, stream, after_close=None):
     record = state.record
 
@@ -138,8 +144,15 @@ def _run(robot, state, on_step, cancel, estimate_pose, stream, after_close=None)
         if name == 'CLOSE' and after_close is not None and after_close(record):
             steps.release(robot, state, enter, place=False)
             return finish('predicted_to_fail', name)
-        if name == 'HOLD':
-            record.score, record.reason, record.last_step = 'SUCCESS', 'ok', 'HOLD'
+        if name == 'HOLD' and _disturbance_on(robot.cfg):
+            enter('DISTURB')
+            reason = steps.disturb(robot, state)
+            if reason is not None:
+                steps.release(robot, state, enter, place=False)
+                return finish(reason, 'DISTURB')
+            name = 'DISTURB'
+        if name in ('HOLD', 'DISTURB'):
+            record.score, record.reason, record.last_step = 'SUCCESS', 'ok', name
         if cancel is not None and cancel():
             if state.holding:
                 steps.release(robot, state, enter, place=True)

@@ -16,6 +16,8 @@ REASONS = {
     'no_contact_on_close': ('FAIL', 'the closed hand does not touch the object (step 5)'),
     'slipped_on_lift': ('FAIL', 'the object was not lifted with the hand (step 6)'),
     'dropped_on_hold': ('FAIL', 'the object fell out of the hand during the hold (step 7)'),
+    'dropped_on_disturbance': ('FAIL', 'the object was pushed out of the hand by the optional '
+                                       'disturbance after the hold (protocol.disturbance)'),
     'predicted_to_fail': ('UNKNOWN', 'the post-closure model predicted the grasp below the '
                                      "goal's threshold: released instead of lifted (step 5)"),
     'cancelled': ('UNKNOWN', 'the try was cancelled before its score was known'),

@@ -136,6 +136,35 @@ def hold(robot, state):
     return None if held_steps >= total else 'dropped_on_hold'
 
 
+#: world directions of the disturbance, in turn
+DISTURB_DIRECTIONS = np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1],
+                               [0, 0, -1]], dtype=float)
+
+
+def disturb(robot, state):
+    """Optional, after 7 (``protocol.disturbance.enabled``): a force of ``force_factor`` x m g
+    on the object's centre of mass along each world axis in turn, ``duration`` s each, as the
+    grasp benchmarks that push in six directions do; the object must stay held throughout."""
+    d = robot.cfg.protocol.disturbance
+    dt = robot.cfg.physics.timestep
+    magnitude = float(d.force_factor) * float(robot.cfg.physics.gravity) * state.record.object_mass
+    check = max(int(round(HOLD_CHECK / dt)), 1)
+    total = int(round(float(d.duration) / dt))
+    try:
+        for direction in DISTURB_DIRECTIONS:
+            robot.push_object(magnitude * direction)
+            done = 0
+            while done < total:
+                n = min(check, total - done)
+                robot.wait(n * dt)
+                if not held(robot, state):
+                    return 'dropped_on_disturbance'
+                done += n
+    finally:
+        robot.push_object(np.zeros(3))
+    return None
+
+
 def held(robot, state):
     """The object rose with the hand by ``protocol.held_min_rise`` of the lift and still touches
     the hand."""
