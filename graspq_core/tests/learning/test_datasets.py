@@ -1,3 +1,5 @@
+import os
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -42,6 +44,17 @@ def test_load_several_dirs_keeps_groups_apart(syn_dirs):
     b = datasets.load_tries(syn_dirs[1])
     assert len(table) == len(a) + len(b)
     assert table['group_id'].nunique() == a['group_id'].nunique() + b['group_id'].nunique()
+
+
+def test_a_compressed_dataset_reads_the_same(syn_dirs, tmp_path):
+    import gzip
+    import shutil
+    with open(os.path.join(syn_dirs[0], 'tries.csv'), 'rb') as f, \
+            gzip.open(tmp_path / 'tries.csv.gz', 'wb') as g:
+        shutil.copyfileobj(f, g)
+    a = datasets.load_tries(syn_dirs[0]).drop(columns=['dataset', 'synthetic'])
+    b = datasets.load_tries(str(tmp_path)).drop(columns=['dataset', 'synthetic'])
+    pd.testing.assert_frame_equal(a, b)
 
 
 def test_load_errors(tmp_path):

@@ -50,7 +50,8 @@ def load_tries(paths, keep_unknown=False):
 
     Parameters
     ----------
-    paths : str or sequence of str, dataset directories holding ``tries.csv`` or CSV files
+    paths : str or sequence of str, dataset directories holding ``tries.csv`` (or
+      ``tries.csv.gz``) or CSV files (``.csv.gz`` too)
     keep_unknown : bool, keep UNKNOWN tries (default: drop them)
 
     Returns
@@ -66,9 +67,12 @@ def load_tries(paths, keep_unknown=False):
     tables = []
     for k, path in enumerate(paths):
         path = os.fspath(path)
-        csv = os.path.join(path, 'tries.csv') if os.path.isdir(path) else path
+        csv = path
+        if os.path.isdir(path):   # a committed dataset may be compressed
+            csv = next((os.path.join(path, name) for name in ('tries.csv', 'tries.csv.gz')
+                        if os.path.isfile(os.path.join(path, name))), '')
         if not os.path.isfile(csv):
-            raise InputError(f'{path}: no tries.csv found')
+            raise InputError(f'{path}: no tries.csv (or tries.csv.gz) found')
         try:
             table = pd.read_csv(csv, dtype={c: str for c in ID_COLUMNS + ('score',)},
                                 keep_default_na=False, na_values=['', 'nan', 'NaN'])
