@@ -144,3 +144,20 @@ def test_as_row_gives_the_candidate_table_columns(cube):
     assert np.isclose(np.linalg.norm([row[k] for k in ('pose_qx', 'pose_qy', 'pose_qz',
                                                         'pose_qw')]), 1.0)
     assert {'preshape_index', 'alpha', 'standoff', 'roll'} <= set(row)
+
+
+@pytest.mark.parametrize('method', ['rays', 'random'])
+def test_up_keeps_only_approaches_from_above_or_level(cube, method):
+    free = generate_candidates(cube, HAND, CandidateParams(method=method, max_candidates=None
+                                                           if method == 'rays' else 400), seed=1)
+    up = np.array([0.0, 0.6, 0.8])   # the support's normal, tilted in the object frame
+    above = generate_candidates(cube, HAND, CandidateParams(
+        method=method, max_candidates=None if method == 'rays' else 400, up=tuple(up)), seed=1)
+    rise = np.array([c.approach['direction'] @ up for c in above])
+    assert len(above) and (rise <= 0.2 + 1e-12).all()
+    # exactly the unrestricted candidates that satisfy the rule (the full product of rays)
+    if method == 'rays':
+        assert len(above) == sum(c.approach['direction'] @ up <= 0.2 for c in free)
+    assert above[0].id.split('-')[0] != free[0].id.split('-')[0]   # other settings, other ids
+    with pytest.raises(InputError, match='up'):
+        CandidateParams(up=(0.0, 0.0, 0.0)).validate()

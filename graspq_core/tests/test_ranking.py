@@ -55,6 +55,10 @@ def test_support_filter_drops_hands_below_the_table(pipeline):
     for c in kept:
         pose = upright.compose(c.pose)
         assert pose.position[2] > 0.3
+    # with the object's resting pose known, only approaches from above or level are generated
+    rest = pipeline.object('box').stable_poses()[pipeline.resting_pose_of('box', upright)][0]
+    assert all((rest[:3, :3] @ c.approach['direction'])[2] <= 0.2 + 1e-9 for c in kept)
+    assert any((rest[:3, :3] @ c.approach['direction'])[2] > 0.2 for c in all_candidates)
     # turning the object upside down changes which side is free
     flipped = Pose(upright.position, Rotation.from_euler('x', np.pi).as_quat(), 'world')
     kept_flipped, _ = pipeline.generate_counted('box', 'barrett', 40, 3, object_pose=flipped)

@@ -41,6 +41,11 @@ class CandidateParams:
     method : {'rays', 'random'}
     n_directions : int, approach directions per surface point for 'rays' (1 when alpha_max == 0)
     margin : float, m, ray origins lie this far outside the bounding box
+    up : (3,) float or None, the support's upward normal in the object frame (the object rests
+        on a table); when given, approach directions rising more than ``max_rise`` (their
+        component along ``up``) are not generated: no hand comes from under the table
+    max_rise : float in [-1, 1], the largest upward component of a unit approach direction
+        with ``up`` (0.2: up to ~11.5 degrees above horizontal)
     """
 
     delta: float = 0.01
@@ -51,6 +56,8 @@ class CandidateParams:
     method: str = 'rays'
     n_directions: int = 8
     margin: float = 0.01
+    up: tuple = None
+    max_rise: float = 0.2
 
     def validate(self):
         """Raise :class:`InputError` on an out-of-range parameter; return self."""
@@ -68,6 +75,13 @@ class CandidateParams:
             raise InputError(f'unknown candidate method {self.method!r} (known: rays, random)')
         if int(self.n_directions) < 1:
             raise InputError(f'n_directions must be at least 1, got {self.n_directions}')
+        if self.up is not None:
+            up = np.asarray(self.up, dtype=float)
+            if up.shape != (3,) or not np.all(np.isfinite(up)) or np.linalg.norm(up) < 1e-9:
+                raise InputError(f'up must be a non-zero 3-vector, got {self.up!r}')
+            self.up = tuple(float(v) for v in up / np.linalg.norm(up))
+        if not -1.0 <= float(self.max_rise) <= 1.0:
+            raise InputError(f'max_rise must be in [-1, 1], got {self.max_rise}')
         return self
 
 
@@ -200,9 +214,12 @@ def hand_poses(points, directions, standoffs, rolls, palm_offset):
 
 
 def _id_prefix(obj, hand, params, seed):
+    fields = asdict(params)
+    if fields['up'] is None:   # the ids of unrestricted candidates stay what they always were
+        del fields['up'], fields['max_rise']
     key = json.dumps({'object': obj.id, 'hand': hand.name, 'seed': seed,
                       'params': {k: (list(v) if isinstance(v, tuple) else v)
-                                 for k, v in asdict(params).items()}},
+                                 for k, v in fields.items()}},
                      sort_keys=True, default=float)
     return hashlib.sha1(key.encode()).hexdigest()[:8]
 
@@ -241,7 +258,10 @@ def _ray_samples(obj, params, n_preshapes, rng):
     # The first direction of every point is the normal itself (the thesis's alpha = 0 case).
     first = np.arange(n_pts) * n_dir
     dirs[first], alphas[first], azimuths[first] = axes[first], 0.0, 0.0
-    shape = (n_pts, n_dir, len(params.standoffs), len(params.rolls), n_preshapes)
+    rays = np.arange(n_pts * n_dir)
+    if params.up is not None:   # only rays a hand can follow above the support
+        rays = rays[dirs @ np.asarray(params.up) <= float(params.max_rise)]
+    shape = (len(rays), len(params.standoffs), len(params.rolls), n_preshapes)
     total = int(np.prod(shape))
     if total == 0:
         return None
@@ -249,8 +269,9 @@ def _ray_samples(obj, params, n_preshapes, rng):
         flat = np.sort(rng.choice(total, size=int(params.max_candidates), replace=False))
     else:
         flat = np.arange(total)
-    i_pt, i_dir, i_st, i_roll, i_pre = np.unravel_index(flat, shape)
-    i_ray = i_pt * n_dir + i_dir
+    i_vray, i_st, i_roll, i_pre = np.unravel_index(flat, shape)
+    i_ray = rays[i_vray]
+    i_pt = i_ray // n_dir
     return dict(flat=flat, ray_origin=origins[index[i_pt]], point=points[i_pt],
                 normal=normals[i_pt], direction=dirs[i_ray], alpha=alphas[i_ray],
                 standoff=np.asarray(params.standoffs, float)[i_st],
@@ -277,10 +298,14 @@ def _random_samples(obj, params, n_preshapes, rng):
     n = len(points)
     dirs, alphas, _ = geometry.sample_cone(-normals, params.alpha_max, rng)
     reach = _exit_distance(points, -dirs, obj.bounds) + params.margin
-    return dict(flat=np.arange(n), ray_origin=points - reach[:, None] * dirs, point=points,
-                normal=normals, direction=dirs, alpha=alphas,
-                standoff=rng.choice(np.asarray(params.standoffs, float), n),
-                roll=rng.uniform(0.0, 2 * np.pi, n), preshape=rng.integers(0, n_preshapes, n))
+    s = dict(flat=np.arange(n), ray_origin=points - reach[:, None] * dirs, point=points,
+             normal=normals, direction=dirs, alpha=alphas,
+             standoff=rng.choice(np.asarray(params.standoffs, float), n),
+             roll=rng.uniform(0.0, 2 * np.pi, n), preshape=rng.integers(0, n_preshapes, n))
+    if params.up is not None:   # only approaches a hand can follow above the support
+        keep = dirs @ np.asarray(params.up) <= float(params.max_rise)
+        s = {key: value[keep] for key, value in s.items()}
+    return s
 
 
 def generate_candidates(obj, hand, params=None, seed=0):

@@ -89,13 +89,14 @@ class GraspPipeline:
             given, candidates whose open hand would reach below the support + ``clearance`` (m)
             are dropped.
         """
-        from graspq_core.candidates import CandidateParams, generate_candidates
+        from graspq_core.candidates import generate_candidates
         obj, model = self.object(object_id), self.hand(hand)
-        params = self.candidate_params or CandidateParams()
-        if max_candidates:
-            params = CandidateParams(**{**params.__dict__, 'max_candidates': int(max_candidates)})
+        orientation_id = None if object_pose is None else \
+            self.resting_pose_of(object_id, object_pose)
+        params = self.params_for(object_id, max_candidates, orientation_id)
         if self.tables:   # the same candidates, generated once with the table
-            candidates = list(self.table(object_id, hand, max_candidates, seed).candidates)
+            candidates = list(self.table(object_id, hand, max_candidates, seed,
+                                         orientation_id).candidates)
         else:
             candidates = generate_candidates(obj, model, params, seed=int(seed))
         if object_pose is None:
@@ -134,22 +135,41 @@ class GraspPipeline:
             keep.append(lowest >= support)
         return keep  # the closure world restores its resting state before the next closing
 
-    def table(self, object_id, hand, max_candidates=0, seed=0):
+    def params_for(self, object_id, max_candidates=0, orientation_id=None):
+        """The generator's settings: :attr:`candidate_params` (Table 4.2 by default) with the
+        candidate cap, and, for an object resting in stable pose ``orientation_id``, only the
+        approaches from above or level (``CandidateParams.up``: the table's normal in the object
+        frame of that pose). The cap then counts candidates a hand can come from: without it,
+        75-97 % of the built-in objects' candidates approached from under the table."""
+        from dataclasses import asdict
+
+        from graspq_core.candidates import CandidateParams
+        fields = asdict(self.candidate_params or CandidateParams())
+        if max_candidates:
+            fields['max_candidates'] = int(max_candidates)
+        if orientation_id is not None and fields.get('up') is None:
+            rest = self.object(object_id).stable_poses()[int(orientation_id)][0]
+            fields['up'] = tuple(np.round(rest[:3, :3].T @ np.array([0.0, 0.0, 1.0]), 9))
+        return CandidateParams(**fields)
+
+    def table(self, object_id, hand, max_candidates=0, seed=0, orientation_id=None):
         """The :class:`~graspq_core.grasp_tables.GraspTable` of an object, hand and candidate
-        settings (memory, disk, or new)."""
+        settings (memory, disk, or new); see :meth:`params_for` for ``orientation_id``."""
         from graspq_core.grasp_tables import table_for
         return table_for(self.object(object_id), self.hand(hand), max_candidates, seed,
-                         self.candidate_params)
+                         self.params_for(object_id, max_candidates, orientation_id))
 
-    def closures(self, object_id, hand, candidates, max_candidates=0, seed=0, orientation_id=0):
+    def closures(self, object_id, hand, candidates, max_candidates=0, seed=0, orientation_id=0,
+                 table_orientation=None):
         """Closures of the table's ``candidates`` in resting pose ``orientation_id``: stored ones
         reused, missing ones closed on all cores and stored
         (:func:`graspq_core.grasp_tables.closures`); without tables, :meth:`evaluate`. Returns
-        list[closure.ClosureResult] (copies)."""
+        list[closure.ClosureResult] (copies). ``table_orientation``: the resting pose the
+        candidates were generated for (:meth:`params_for`; None: unrestricted)."""
         from graspq_core.grasp_tables import closures
         if not self.tables:
             return self.evaluate(object_id, candidates, orientation_id=orientation_id)
-        table = self.table(object_id, hand, max_candidates, seed)
+        table = self.table(object_id, hand, max_candidates, seed, table_orientation)
         found = closures(table, self.object(object_id), self.hand(hand), candidates,
                          orientation_id, self.jobs)
         return [replace(r, info=dict(r.info)) for r in found]
@@ -255,7 +275,8 @@ class GraspPipeline:
         dropped = Counter({'below_support': below} if below else {})
         orientation_id = self.resting_pose_of(object_id, object_pose)
         closures = self.closures(object_id, hand, candidates, max_candidates, seed,
-                                 orientation_id)
+                                 orientation_id,
+                                 None if object_pose is None else orientation_id)
         usable = []
         for c, r in zip(candidates, closures):
             if r.status != 'ok' or r.metrics is None:

@@ -27,9 +27,9 @@ def test_power_grasp_on_a_light_box_succeeds_through_all_ten_steps(power):
     result = _try(scene, cand, orientation, 0, 3, on_step=lambda step, i: seen.append((step, i)))
     record = result.record
     assert record.score == 'SUCCESS' and record.reason == 'ok' and record.last_step == 'RETURN'
-    assert [s for s, _ in seen] == list(PROTOCOL_STEPS[1:])
+    assert [s for s, _ in seen] == list(PROTOCOL_STEPS[1:11])  # the ten steps, no optional DISTURB
     assert all(i == 3 for _, i in seen)
-    assert result.steps == list(PROTOCOL_STEPS[1:]) and not result.cancelled
+    assert result.steps == list(PROTOCOL_STEPS[1:11]) and not result.cancelled
     assert record.hold_time == pytest.approx(3.0, abs=0.02)
     assert record.lift_height == pytest.approx(0.15)
     assert np.allclose(record.gravity, [0, 0, -1], atol=0.02)

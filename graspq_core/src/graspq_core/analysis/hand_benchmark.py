@@ -94,6 +94,10 @@ def predict_classes(predictor, table, obj):
     for name in METRIC_NAMES:
         if name in table.columns:
             features[name] = pd.to_numeric(table[name], errors='coerce')
+    if 'force_closure' in table.columns:
+        features['force_closure'] = pd.to_numeric(table['force_closure'], errors='coerce')
+    elif 'QC1' in features.columns:   # QC1 > 0 exactly in force closure
+        features['force_closure'] = (features['QC1'] > 0).astype(float)
     features['object_volume'] = float(obj.volume)
     features['object_mass'] = float(obj.mass)
     features['gravity_x'], features['gravity_y'], features['gravity_z'] = 0.0, 0.0, -1.0

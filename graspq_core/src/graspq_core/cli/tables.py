@@ -22,27 +22,26 @@ def _build(args):
         if obj is None:
             from graspq_core.objects import load_object
             obj = load_object(object_id, mass=args.mass)
+        pipeline.register_object(obj.id, obj)
         for hand_name in args.hand:
             hand = load_hand(hand_name)
-            start = time.perf_counter()
-            row = grasp_tables.build(obj, hand, _params(args), args.seed, args.jobs,
-                                     engine=engine_choice(args),
-                                     orientation_ids=tuple(args.orientation or (0,)))
-            row['seconds'] = round(time.perf_counter() - start, 3)
-            rows.append(row)
-            if not args.json:
-                print(f'{row["object"]} x {row["hand"]}: {row["candidates"]} candidates, '
-                      f'{row["closed"]} closed now, {row["statuses"]}, {row["seconds"]:.1f} s '
-                      f'-> {row["path"]}')
+            # one table per resting pose: the ranking generates only approaches from above it
+            for o in tuple(args.orientation or (0,)):
+                start = time.perf_counter()
+                params = pipeline.params_for(obj.id, args.candidates, o)
+                row = grasp_tables.build(obj, hand, params, args.seed, args.jobs,
+                                         engine=engine_choice(args), orientation_ids=(o,))
+                row['orientation_id'] = o
+                row['seconds'] = round(time.perf_counter() - start, 3)
+                rows.append(row)
+                if not args.json:
+                    print(f'{row["object"]} x {row["hand"]}, resting pose {o}: '
+                          f'{row["candidates"]} candidates, {row["closed"]} closed now, '
+                          f'{row["statuses"]}, {row["seconds"]:.1f} s -> {row["path"]}')
     grasp_tables.shutdown()
     if args.json:
         print(json.dumps({'tables': rows}))
     return 0
-
-
-def _params(args):
-    from graspq_core.candidates import CandidateParams
-    return CandidateParams(max_candidates=args.candidates).validate()
 
 
 def register(subparsers):
