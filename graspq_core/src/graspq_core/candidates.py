@@ -14,6 +14,7 @@ The hand is duck-typed: anything with ``name``, ``preshapes`` (list of dicts joi
 
 import hashlib
 import json
+import threading
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -24,6 +25,13 @@ from graspq_core.errors import InputError
 from graspq_core.types import Pose
 
 METHODS = ('rays', 'random')
+
+# trimesh's ray queries are not thread-safe: the triangle R-tree (libspatialindex through ctypes,
+# which releases the GIL) and the mesh's cache are shared by every thread that casts rays on one
+# mesh, and concurrent queries corrupt them for good (other hits, later segfaults). Every use of a
+# mesh's ray and sampling machinery in this module holds this lock; generation is a few tens of ms,
+# so serialising it costs little next to the closures.
+MESH_LOCK = threading.RLock()
 
 
 @dataclass
@@ -177,19 +185,21 @@ def cast_rays(mesh, origins, directions):
     points : (m, 3) float, m, first hit points
     normals : (m, 3) float, unit, outward face normals there
     """
-    locations, index_ray, index_tri = mesh.ray.intersects_location(
-        origins, directions, multiple_hits=True)
+    with MESH_LOCK:
+        locations, index_ray, index_tri = mesh.ray.intersects_location(
+            origins, directions, multiple_hits=True)
+        face_normals = np.array(mesh.face_normals, dtype=float)
     if len(index_ray) == 0:
         return np.zeros(0, int), np.zeros((0, 3)), np.zeros((0, 3))
     distance = np.einsum('ij,ij->i', locations - origins[index_ray], directions[index_ray])
     # Sort by ray, then distance, and keep the first hit of each ray.
     order = np.lexsort((distance, index_ray))
     first = order[np.r_[True, np.diff(index_ray[order]) != 0]]
-    normals = mesh.face_normals[index_tri[first]]
+    normals = face_normals[index_tri[first]]
     # A hit on a face seen from behind means the ray started inside a part: not an outer surface.
     front = np.einsum('ij,ij->i', normals, directions[index_ray[first]]) < 0
     first = first[front]
-    return index_ray[first], locations[first], mesh.face_normals[index_tri[first]]
+    return index_ray[first], locations[first], face_normals[index_tri[first]]
 
 
 def hand_poses(points, directions, standoffs, rolls, palm_offset):
@@ -327,7 +337,8 @@ def generate_candidates(obj, hand, params=None, seed=0):
     palm_offset = float(getattr(hand, 'palm_offset', 0.0))
     rng = np.random.default_rng(seed)
     sampler = _ray_samples if params.method == 'rays' else _random_samples
-    s = sampler(obj, params, len(preshapes), rng)
+    with MESH_LOCK:
+        s = sampler(obj, params, len(preshapes), rng)
     if s is None or len(s['flat']) == 0:
         return []
     positions, rotations = hand_poses(s['point'], s['direction'], s['standoff'], s['roll'],

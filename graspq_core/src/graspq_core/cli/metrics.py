@@ -7,16 +7,35 @@ import sys
 from graspq_core.errors import InputError
 
 
+#: Largest JSON input of ``graspq metrics`` (bytes): 10,000 grasps of 20 contacts is ~10 MB.
+MAX_INPUT_BYTES = 256 * 2 ** 20
+
+
 def _read_json(path):
+    where = 'stdin' if path == '-' else path
     try:
-        text = sys.stdin.read() if path == '-' else open(path, encoding='utf-8').read()
+        if path == '-':
+            raw = sys.stdin.buffer.read(MAX_INPUT_BYTES + 1)
+        else:
+            with open(path, 'rb') as f:
+                raw = f.read(MAX_INPUT_BYTES + 1)
     except OSError as exc:
         raise InputError(f'cannot read {path}: {exc.strerror}') from None
+    if len(raw) > MAX_INPUT_BYTES:
+        raise InputError(f'{where} is larger than {MAX_INPUT_BYTES // 2 ** 20} MiB')
+    try:
+        text = raw.decode('utf-8')
+    except UnicodeDecodeError as exc:
+        raise InputError(f'{where} is not UTF-8 text (byte {exc.start})') from None
     try:
         return json.loads(text)
     except json.JSONDecodeError as exc:
-        raise InputError(f'{"stdin" if path == "-" else path} is not JSON: {exc.msg} '
+        raise InputError(f'{where} is not JSON: {exc.msg} '
                          f'(line {exc.lineno}, column {exc.colno})') from None
+    except RecursionError:
+        raise InputError(f'{where} is not a grasp: JSON nested too deeply') from None
+    except ValueError:  # an integer of more digits than Python converts (4300)
+        raise InputError(f'{where} is not usable JSON: a number has too many digits') from None
 
 
 def _normalizer(path):

@@ -59,13 +59,22 @@ def convex_polygon(xy):
     (k, 2) float: the corners; k < 3 when the points are (nearly) collinear or coincident.
     """
     xy = np.asarray(xy, dtype=float)
-    diameter2 = float(np.max(np.sum((xy[:, None] - xy[None]) ** 2, axis=-1))) if len(xy) else 0.0
-    tol = COLLINEAR_TOL * diameter2
-    if diameter2 == 0.0:
+    if len(xy) == 0:
         return xy[:1]
     order = np.lexsort((xy[:, 1], xy[:, 0]))
     pts = [tuple(p) for p in xy[order]]
+    # The diameter of the points is the diameter of their hull: a first hull without tolerance
+    # (its corners are few, and the pairwise distances are taken in blocks) keeps time and memory
+    # near-linear in the number of contacts.
+    hull = np.array(_hull_chain(pts, 0.0))
+    diameter2 = _diameter2(hull if len(hull) else xy[:1])
+    if diameter2 == 0.0:
+        return xy[:1]
+    return np.array(_hull_chain(pts, COLLINEAR_TOL * diameter2))
 
+
+def _hull_chain(pts, tol):
+    """Monotone chain over points sorted by (x, y): corners counter-clockwise."""
     def chain(seq):
         out = []
         for p in seq:
@@ -78,7 +87,16 @@ def convex_polygon(xy):
         return out
 
     lower, upper = chain(pts), chain(reversed(pts))
-    return np.array(lower[:-1] + upper[:-1])
+    return lower[:-1] + upper[:-1]
+
+
+def _diameter2(xy, block=1024):
+    """Largest squared distance between two of the points, in blocks of rows (bounded memory)."""
+    best = 0.0
+    for start in range(0, len(xy), block):
+        part = xy[start:start + block]
+        best = max(best, float(np.max(np.sum((part[:, None] - xy[None]) ** 2, axis=-1))))
+    return best
 
 
 def polygon_area(corners):

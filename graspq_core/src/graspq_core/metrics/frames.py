@@ -28,6 +28,9 @@ import numpy as np
 
 # A projected direction shorter than this fraction of distance_max has no usable direction.
 TANGENT_TOL = 1e-6
+# Rules 3 and 4 compare every contact with every other: they run over blocks of this many
+# contacts, so their memory stays linear in the number of contacts.
+_ROW_BLOCK = 128
 
 
 def _project(v, normals):
@@ -42,8 +45,19 @@ def _choose(current, ok, candidate, scale):
     return current, ok | take
 
 
-def _moment_tangent(points, normals, cone_edges):
-    diff = _project(points[..., None, :, :] - points[..., :, None, :], normals[..., :, None, :])
+def _by_rows(rule, points, normals, *args):
+    """``rule(points, normals, rows, *args)`` over blocks of contacts i, joined along i."""
+    n = points.shape[-2]
+    if n <= _ROW_BLOCK:
+        return rule(points, normals, slice(None), *args)
+    return np.concatenate([rule(points, normals, slice(start, start + _ROW_BLOCK), *args)
+                           for start in range(0, n, _ROW_BLOCK)], axis=-2)
+
+
+def _moment_tangent(points, normals, rows, cone_edges):
+    diff = _project(points[..., None, :, :] - points[..., rows, None, :],
+                    normals[..., rows, None, :])
+    normals = normals[..., rows, :]
     e1 = _world_tangent(normals)
     e1 = e1 / np.linalg.norm(e1, axis=-1, keepdims=True)
     e2 = np.cross(normals, e1)
@@ -57,10 +71,10 @@ def _moment_tangent(points, normals, cone_edges):
     return direction * np.abs(moment)[..., None]
 
 
-def _principal_tangent(points, normals):
+def _principal_tangent(points, normals, rows):
     # Scatter of the other contacts about contact i, restricted to its tangent plane.
-    diff = points[..., None, :, :] - points[..., :, None, :]              # (..., n, n, 3)
-    diff = _project(diff, normals[..., :, None, :])
+    diff = points[..., None, :, :] - points[..., rows, None, :]           # (..., r, n, 3)
+    diff = _project(diff, normals[..., rows, None, :])
     scatter = np.einsum('...ija,...ijb->...iab', diff, diff)               # (..., n, 3, 3)
     values, vectors = np.linalg.eigh(scatter)
     axis = vectors[..., :, 2]                                             # largest eigenvalue
@@ -102,9 +116,10 @@ def canonical_tangents(points, normals, center, distance_max, cone_edges=8):
         centroid = points.mean(axis=-2, keepdims=True)
         tangent, ok = _choose(tangent, ok, _project(centroid - points, normals), scale)
     if not ok.all():
-        tangent, ok = _choose(tangent, ok, _moment_tangent(points, normals, cone_edges), scale)
+        tangent, ok = _choose(tangent, ok,
+                              _by_rows(_moment_tangent, points, normals, cone_edges), scale)
     if not ok.all():
-        tangent, ok = _choose(tangent, ok, _principal_tangent(points, normals), scale)
+        tangent, ok = _choose(tangent, ok, _by_rows(_principal_tangent, points, normals), scale)
     if not ok.all():
         tangent = np.where(ok[..., None], tangent, _world_tangent(normals))
     tangent = _project(tangent, normals)

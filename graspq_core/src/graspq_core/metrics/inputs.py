@@ -20,8 +20,15 @@ REVOLUTE_TYPES = ('revolute', 'continuous')
 PRISMATIC_TYPES = ('prismatic',)
 _JOINT_TYPES = frozenset(REVOLUTE_TYPES + PRISMATIC_TYPES)
 
-# A normal shorter than this (relative to 1) is treated as having no direction at all.
-_MIN_NORMAL = 1e-12
+#: Caps on one grasp (docs/reliability.md): above them a grasp is refused, so that no input can
+#: make the metrics run for minutes or allocate gigabytes. Every metric's memory is linear in the
+#: number of contacts; the wrench hull's time grows faster (see :mod:`.wrench_space`).
+MAX_CONTACTS = 10_000
+MAX_CONE_EDGES = 32
+MAX_JOINTS = 64
+#: Physical ranges: coordinates and lengths in metres, the friction coefficient mu.
+MAX_COORDINATE = 1e4
+MAX_FRICTION = 10.0
 
 
 @dataclass
@@ -68,11 +75,42 @@ class GraspInput:
         return 0 if self.joint_origin is None else len(self.joint_origin)
 
 
+def _is_number(v):
+    # type() first: plain floats and ints are the norm and the abstract check is slow
+    t = type(v)
+    return t is float or t is int or (isinstance(v, numbers.Real) and not isinstance(v, bool))
+
+
+def _brief(value):
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + '...'
+
+
+def _check_numbers(value, name, depth=0):
+    """Refuse strings, booleans and other non-numbers anywhere in a (nested) sequence."""
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind not in 'iuf':
+            raise InputError(f'{name} must be numbers, not {value.dtype.kind!r}-typed values')
+        return
+    if isinstance(value, (list, tuple)):
+        if depth > 2:
+            raise InputError(f'{name} is nested too deeply')
+        for v in value:
+            if not _is_number(v):
+                _check_numbers(v, name, depth + 1)
+        return
+    if not _is_number(value):
+        raise InputError(f'{name} must be numbers, got {_brief(value)}')
+
+
 def _vector3(value, name):
+    if not (isinstance(value, (list, tuple, np.ndarray)) and len(value) == 3):
+        raise InputError(f'{name} must be 3 numbers')
+    _check_numbers(value, name)
     try:
         arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(f'{name} must be 3 numbers') from None
+    except (TypeError, ValueError, OverflowError):
+        raise InputError(f'{name} must be 3 finite numbers') from None
     if arr.shape != (3,):
         raise InputError(f'{name} must be 3 numbers, got shape {arr.shape}')
     if not np.isfinite(arr).all():
@@ -80,26 +118,42 @@ def _vector3(value, name):
     return arr
 
 
-def _number(value, name, positive=False, minimum=None, optional=False):
+def _number(value, name, positive=False, minimum=None, optional=False, maximum=None):
     if value is None and optional:
         return None
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise InputError(f'{name} must be a number, got {value!r}')
-    value = float(value)
+    if not _is_number(value):
+        raise InputError(f'{name} must be a number, got {_brief(value)}')
+    try:
+        value = float(value)
+    except OverflowError:
+        raise InputError(f'{name} is not finite (too large)') from None
     if not math.isfinite(value):
         raise InputError(f'{name} is not finite')
     if positive and value <= 0:
         raise InputError(f'{name} must be > 0, got {value:g}')
     if minimum is not None and value < minimum:
         raise InputError(f'{name} must be >= {minimum:g}, got {value:g}')
+    if maximum is not None and value > maximum:
+        raise InputError(f'{name} must be <= {maximum:g}, got {value:g}')
     return value
 
 
 def _unit_rows(arr, label):
-    norms = np.sqrt(np.einsum('ij,ij->i', arr, arr))
-    if norms.min() <= _MIN_NORMAL:
-        raise InputError(label(int(np.argmin(norms))) + ' has zero length')
-    return arr / norms[:, None]
+    # Scale each row by its largest component first: squaring a component of 1e200 overflows
+    # and one of 1e-200 underflows, and either would lose the direction the row carries.
+    scale = np.abs(arr).max(axis=1)
+    if scale.min() == 0.0:
+        raise InputError(label(int(np.argmin(scale))) + ' has zero length')
+    scaled = arr / scale[:, None]
+    norms = np.sqrt(np.einsum('ij,ij->i', scaled, scaled))
+    return scaled / norms[:, None]
+
+
+def _in_range(arr, label, limit=MAX_COORDINATE):
+    big = np.abs(arr) > limit
+    if big.any():
+        i = int(np.argwhere(big)[0, 0])
+        raise InputError(f'{label(i)} is out of range (|x| > {limit:g} m)')
 
 
 def _finite_rows(arr, label):
@@ -151,6 +205,8 @@ def extract(points, normals, center, distance_max, joints=None, contact_joints=N
     -------
     GraspInput with ``checked`` False
     """
+    if hasattr(points, '__len__') and len(points) > MAX_CONTACTS:
+        raise InputError(f'a grasp has at most {MAX_CONTACTS} contacts, got {len(points)}')
     points = _array(points, 'points')
     if points.ndim != 2 or points.shape[1] != 3:
         raise InputError(f'points must have shape (n, 3), got {points.shape}')
@@ -163,10 +219,11 @@ def extract(points, normals, center, distance_max, joints=None, contact_joints=N
     if center.shape != (3,):
         raise InputError(f'center must be 3 numbers, got shape {center.shape}')
     grasp = GraspInput(points, normals, center,
-                       _number(distance_max, 'distance_max', positive=True),
+                       _number(distance_max, 'distance_max', positive=True,
+                               maximum=MAX_COORDINATE),
                        area_max=_number(area_max, 'area_max', positive=True, optional=True),
                        volume_max=_number(volume_max, 'volume_max', positive=True, optional=True),
-                       friction=_number(friction, 'friction', minimum=0.0),
+                       friction=_number(friction, 'friction', minimum=0.0, maximum=MAX_FRICTION),
                        cone_edges=_cone_edges(cone_edges))
     if joints:
         _extract_joints(grasp, joints, contact_joints)
@@ -186,11 +243,14 @@ def validate(grasp):
     _finite_rows(grasp.points, lambda i: f'points[{i}]')
     _finite_rows(grasp.normals, lambda i: f'normals[{i}]')
     _finite_rows(grasp.center[None], lambda i: 'center')
+    _in_range(grasp.points, lambda i: f'points[{i}]')
+    _in_range(grasp.center[None], lambda i: 'center')
     out = dataclasses.replace(grasp, normals=_unit_rows(grasp.normals, lambda i: f'normals[{i}]'),
                               checked=True)
     if grasp.n_joints:
         _finite_rows(grasp.joint_origin, lambda j: f'joints[{j}].origin')
         _finite_rows(grasp.joint_axis, lambda j: f'joints[{j}].axis')
+        _in_range(grasp.joint_origin, lambda j: f'joints[{j}].origin')
         limits = np.stack([grasp.joint_position, grasp.joint_lower, grasp.joint_upper], axis=1)
         if not np.isfinite(limits).all():
             j, k = np.argwhere(~np.isfinite(limits))[0]
@@ -205,10 +265,12 @@ def validate(grasp):
 
 
 def _array(value, name):
+    if not isinstance(value, np.ndarray) or value.dtype.kind not in 'fiu':
+        _check_numbers(value, name)
     try:
         return np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(f'{name} must be numbers') from None
+    except (TypeError, ValueError, OverflowError):
+        raise InputError(f'{name} must be finite numbers') from None
 
 
 def _cone_edges(value):
@@ -216,14 +278,16 @@ def _cone_edges(value):
         if isinstance(value, float) and value.is_integer():
             value = int(value)
         else:
-            raise InputError(f'cone_edges must be an integer, got {value!r}')
-    if value < 3:
-        raise InputError(f'cone_edges must be >= 3, got {value}')
+            raise InputError(f'cone_edges must be an integer, got {_brief(value)}')
+    if not 3 <= value <= MAX_CONE_EDGES:
+        raise InputError(f'cone_edges must be in [3, {MAX_CONE_EDGES}], got {_brief(value)}')
     return int(value)
 
 
 def _extract_joints(grasp, joints, contact_joints):
     n_q = len(joints)
+    if n_q > MAX_JOINTS:
+        raise InputError(f'a hand has at most {MAX_JOINTS} joints, got {n_q}')
     joints = [_joint_from_dict(j, f'joints[{i}]') if type(j) is dict else j
               for i, j in enumerate(joints)]
     types = [j.type for j in joints]
@@ -312,12 +376,14 @@ def grasp_from_json(obj):
     contacts = _field(obj, 'contacts', 'grasp', list)
     if not contacts:
         raise InputError('grasp.contacts is empty: a grasp needs at least one contact')
+    if len(contacts) > MAX_CONTACTS:
+        raise InputError(f'a grasp has at most {MAX_CONTACTS} contacts, got {len(contacts)}')
     points, normals, contact_joints = [], [], []
     for i, contact in enumerate(contacts):
         where = f'contacts[{i}]'
         points.append(_vector3(_field(contact, 'point', where, None), f'{where}.point'))
         normal = _vector3(_field(contact, 'normal', where, None), f'{where}.normal')
-        if np.linalg.norm(normal) <= _MIN_NORMAL:
+        if not normal.any():
             raise InputError(f'{where}.normal has zero length')
         normals.append(normal)
         contact_joints.append(_field(contact, 'joints', where, list, required=False))
