@@ -34,6 +34,33 @@ METHODS = ('rays', 'random')
 MESH_LOCK = threading.RLock()
 
 
+class LockedRays:
+    """A mesh's ray intersector whose every query holds :data:`MESH_LOCK` (``mesh.contains``,
+    ``mesh.ray.intersects_*``), for meshes shared by threads; see :func:`thread_safe_rays`."""
+
+    def __init__(self, inner):
+        self._inner = inner
+
+    def __getattr__(self, name):
+        attr = getattr(self._inner, name)
+        if not callable(attr):
+            return attr
+
+        def locked(*args, **kwargs):
+            with MESH_LOCK:
+                return attr(*args, **kwargs)
+        return locked
+
+
+def thread_safe_rays(mesh):
+    """Make ``mesh.ray`` (and so ``mesh.contains``) safe to call from several threads; returns
+    the mesh. Idempotent."""
+    ray = getattr(mesh, 'ray', None)
+    if ray is not None and not isinstance(ray, LockedRays):
+        mesh.ray = LockedRays(ray)
+    return mesh
+
+
 @dataclass
 class CandidateParams:
     """Parameters of candidate generation; the defaults are the thesis's Table 4.2.

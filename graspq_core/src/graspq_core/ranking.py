@@ -6,6 +6,7 @@ hands in its own pybullet client, so concurrent requests do not share simulation
 """
 
 import math
+import numbers
 import threading
 from collections import Counter
 from dataclasses import dataclass, replace
@@ -28,6 +29,15 @@ class RankedGrasp:
     closure: object
     prediction: dict
     reach: object = None
+
+
+def _count(value, name, limit):
+    """An integer in [0, limit] (numpy's generators refuse negative seeds with a ValueError)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise InputError(f'{name} must be an integer, got {value!r}')
+    if not 0 <= int(value) <= limit:
+        raise InputError(f'{name} must be in [0, {limit}], got {value}')
+    return int(value)
 
 
 class GraspPipeline:
@@ -53,11 +63,16 @@ class GraspPipeline:
             if key not in self._objects:
                 if not object_id:
                     raise InputError('object_id is empty')
-                self._objects[key] = load_object(object_id, variant=variant)
+                from graspq_core.candidates import thread_safe_rays
+                obj = load_object(object_id, variant=variant)
+                thread_safe_rays(obj.mesh)  # the closure's mesh.contains runs in many threads
+                self._objects[key] = obj
             return self._objects[key]
 
     def register_object(self, object_id, obj):
         """Make a user mesh loaded elsewhere available under ``object_id``."""
+        from graspq_core.candidates import thread_safe_rays
+        thread_safe_rays(obj.mesh)
         with self._lock:
             self._objects[(object_id, None)] = obj
 
@@ -90,6 +105,8 @@ class GraspPipeline:
             are dropped.
         """
         from graspq_core.candidates import generate_candidates
+        seed = _count(seed, 'seed', 2 ** 63 - 1)
+        max_candidates = _count(max_candidates, 'max_candidates', 2 ** 31 - 1)
         obj, model = self.object(object_id), self.hand(hand)
         orientation_id = None if object_pose is None else \
             self.resting_pose_of(object_id, object_pose)

@@ -12,6 +12,8 @@ import yaml
 from graspq_core.errors import InputError
 
 VERSION = 9
+#: Largest metadata.yaml read; a bag of 10,000 tries has one of about 10 kB.
+MAX_METADATA_BYTES = 16 * 2 ** 20
 ROS_DISTRO = 'jazzy'
 # rmw's "infinite" duration as rosbag2 records it
 _INFINITE = {'sec': 9223372036, 'nsec': 854775807}
@@ -105,10 +107,24 @@ def read_metadata(bag_dir):
     if not path.is_file():
         raise InputError(f'{bag_dir}: not a rosbag2 bag (no metadata.yaml)')
     try:
+        if path.stat().st_size > MAX_METADATA_BYTES:
+            raise InputError(f'{path}: larger than {MAX_METADATA_BYTES // 2 ** 20} MiB, not a '
+                             'rosbag2 metadata file')
         with open(path, encoding='utf-8') as f:
             info = yaml.safe_load(f)['rosbag2_bagfile_information']
+    except UnicodeDecodeError:
+        raise InputError(f'{path}: not UTF-8 text, not a rosbag2 metadata file') from None
+    except OSError as exc:
+        raise InputError(f'{path}: cannot read ({exc.strerror})') from None
     except (yaml.YAMLError, KeyError, TypeError):
         info = None
     if not isinstance(info, dict):
         raise InputError(f'{path}: not a rosbag2 metadata file')
+    files = info.get('relative_file_paths', [])
+    if not isinstance(files, list) or not all(isinstance(f, str) for f in files):
+        raise InputError(f'{path}: relative_file_paths must be a list of file names')
+    for name in files:
+        # a bag lists files of its own folder; a metadata.yaml cannot point the reader elsewhere
+        if Path(name).is_absolute() or '..' in Path(name).parts:
+            raise InputError(f'{path}: relative_file_paths names a file outside the bag')
     return info

@@ -7,6 +7,7 @@ of the ``.msg`` files) is needed to read a bag, including ``graspq_msgs`` types.
 from pathlib import Path
 
 from graspq_core.bags.convert import EXPERIMENTAL_GRASP, from_message
+from graspq_core.bags.metadata import read_metadata
 from graspq_core.errors import InputError
 
 EXPERIMENTS_TOPIC = '/graspq/experiments'
@@ -19,11 +20,15 @@ def _reader(bag_path):
     path = Path(bag_path)
     if not path.exists():
         raise InputError(f'{bag_path}: no such bag')
+    if path.is_dir():
+        read_metadata(path)  # one-line errors for a folder that is no bag (or a broken one)
     reader = AnyReader([path])
     try:
         reader.open()
-    except (AnyReaderError, ReaderError, OSError) as exc:
-        raise InputError(f'{bag_path}: not a readable bag ({exc})') from None
+    except (AnyReaderError, ReaderError, OSError, UnicodeDecodeError, ValueError, KeyError,
+            TypeError) as exc:
+        reason = str(exc).splitlines()[0][:160] if str(exc) else type(exc).__name__
+        raise InputError(f'{bag_path}: not a readable bag ({reason})') from None
     return reader
 
 
@@ -101,14 +106,18 @@ def bag_info(bag_path):
     path = Path(bag_path)
     if _is_empty(path):
         md = read_metadata(path)
+        try:
+            topics = {t['topic_metadata']['name']: {
+                'type': t['topic_metadata']['type'], 'count': 0, 'serialization_format': 'cdr',
+                'durability': '',
+                'type_description_hash': t['topic_metadata']['type_description_hash']}
+                for t in md.get('topics_with_message_count') or []}
+        except (KeyError, TypeError):
+            raise InputError(f'{bag_path}: metadata.yaml has malformed topic entries') from None
         return {'path': str(path), 'version': md.get('version'), 'storage_identifier': 'mcap',
                 'ros_distro': md.get('ros_distro'), 'files': [], 'size_bytes': 0, 'start_ns': 0,
-                'end_ns': 0, 'duration_s': 0.0, 'message_count': 0, 'tries': 0, 'topics': {
-                    t['topic_metadata']['name']: {
-                        'type': t['topic_metadata']['type'], 'count': 0,
-                        'serialization_format': 'cdr', 'durability': '',
-                        'type_description_hash': t['topic_metadata']['type_description_hash']}
-                    for t in md.get('topics_with_message_count', [])}}
+                'end_ns': 0, 'duration_s': 0.0, 'message_count': 0, 'tries': 0,
+                'topics': topics}
     reader = _reader(path)
     try:
         topics = {}

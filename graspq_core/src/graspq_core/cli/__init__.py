@@ -55,6 +55,13 @@ def main(argv=None):
     except GraspqError as exc:
         print(f'graspq {args.command}: error: {exc}', file=sys.stderr)
         return 2
+    except OSError as exc:
+        # a path the user gave that cannot be read or written (a folder under a file, no
+        # permission, a full disk): one line, like any other bad input
+        where = f' {exc.filename}' if exc.filename else ''
+        print(f'graspq {args.command}: error: cannot use{where}: {exc.strerror or exc}',
+              file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print(f'graspq {args.command}: interrupted', file=sys.stderr)
         return 130

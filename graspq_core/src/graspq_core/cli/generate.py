@@ -27,6 +27,12 @@ def _generate(args):
     if args.jobs is not None and args.jobs < 1:
         raise InputError(f'--jobs must be at least 1, got {args.jobs}')
     out = args.out or os.path.join('graspq_out', f'{args.object}_{args.hand}'.replace(os.sep, '_'))
+    if os.path.exists(out) and not os.path.isdir(out):
+        raise InputError(f'--out {out} is a file, not a folder')
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f'--out {out}: cannot make the folder ({exc.strerror})') from None
     summary = generate_table(_object_spec(args), args.hand, out, seed=args.seed, jobs=args.jobs,
                              params=_params(args), engine=engine_choice(args))
     if args.json:

@@ -6,6 +6,33 @@ import sys
 from graspq_core.learning.splits import SPLITS
 
 
+def _load_tries(paths):
+    """datasets.load_tries after checking that no row of the tables is short (pandas fills the
+    missing fields of a truncated last row with NaN and scores it silently)."""
+    import csv
+    import os
+
+    from graspq_core.errors import InputError
+    from graspq_core.learning import datasets
+    for path in [paths] if isinstance(paths, (str, os.PathLike)) else paths:
+        table = os.path.join(path, 'tries.csv') if os.path.isdir(path) else path
+        if not os.path.isfile(table):
+            continue  # load_tries says so
+        try:
+            with open(table, newline='', encoding='utf-8') as f:
+                rows = csv.reader(f)
+                width = len(next(rows, []))
+                for row in rows:
+                    if row and len(row) != width:
+                        raise InputError(f'{table}: line {rows.line_num} has {len(row)} fields, '
+                                         f'the header {width} (truncated or malformed row)')
+        except UnicodeDecodeError:
+            raise InputError(f'{table}: not UTF-8 text') from None
+        except csv.Error as exc:
+            raise InputError(f'{table}: not a readable CSV ({exc})') from None
+    return datasets.load_tries(paths)
+
+
 def _train(args):
     from tqdm import tqdm
     from graspq_core.learning import datasets, splits
@@ -14,7 +41,7 @@ def _train(args):
     from graspq_core.errors import InputError
     if args.folds < 2:
         raise InputError(f'--folds must be at least 2, got {args.folds}')
-    table = datasets.load_tries(args.data)
+    table = _load_tries(args.data)
     train_idx, test_idx = splits.train_test_indices(table, args.split, args.test_size, args.seed,
                                                     test_hand=args.test_hand)
     train, test = table.iloc[train_idx], table.iloc[test_idx]
@@ -63,7 +90,7 @@ def _score(args):
     from graspq_core.learning import datasets
     from graspq_core.learning.persistence import _clean, load_model
     predictor = load_model(args.model)
-    table = datasets.load_tries(args.data)
+    table = _load_tries(args.data)
     doc = _clean(predictor.score_table(table))
     if args.json:
         print(json.dumps(doc))
@@ -82,7 +109,7 @@ def _report(args):
     from graspq_core.learning.persistence import load_model
     from graspq_core.learning.report import write_report
     from graspq_core.errors import InputError
-    table = datasets.load_tries(args.data)
+    table = _load_tries(args.data)
     model = load_model(args.model) if args.model else None
     card_split = (getattr(model, 'card_', None) or {}).get('split') or {}
     # by default, hold out what the model's own evaluation held out

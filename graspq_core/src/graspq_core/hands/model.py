@@ -17,6 +17,10 @@ from graspq_core.constants import FRICTION
 from graspq_core.errors import InputError
 
 MOVABLE_TYPES = ('revolute', 'prismatic', 'continuous')
+#: Largest hand.yaml or URDF read (bytes); the built-in ones are a few kB.
+MAX_FILE_BYTES = 1 << 20
+#: Largest palm offset accepted, m.
+MAX_PALM_OFFSET = 1.0
 
 
 @dataclass
@@ -53,9 +57,22 @@ def parse_urdf(path):
     joints : list of UrdfJoint, in file order (the order pybullet gives them indices)
     """
     try:
+        if Path(path).stat().st_size > MAX_FILE_BYTES:
+            raise InputError(f'URDF {Path(path).name} is larger than {MAX_FILE_BYTES} bytes')
         root = ET.parse(path).getroot()
     except (OSError, ET.ParseError) as exc:
-        raise InputError(f'cannot read URDF {path}: {exc}') from None
+        raise InputError(f'cannot read URDF {Path(path).name}: '
+                         f'{getattr(exc, "strerror", None) or exc}'.splitlines()[0]) from None
+    try:
+        return _urdf_joints(root, path)
+    except (AttributeError, TypeError, ValueError) as exc:
+        if isinstance(exc, InputError):
+            raise
+        raise InputError(f'URDF {Path(path).name} is malformed: a joint lacks a parent, child or '
+                         'numeric attribute') from None
+
+
+def _urdf_joints(root, path):
     joints = []
     for el in root.findall('joint'):
         origin = el.find('origin')
@@ -261,16 +278,35 @@ def read_hand(folder):
     Returns
     -------
     HandModel
+
+    Raises
+    ------
+    InputError
+        On a missing, oversized, non-UTF-8 or malformed hand.yaml or URDF, a URDF outside the
+        folder, or a description whose fields have the wrong types (one line each).
     """
     folder = Path(folder)
     yaml_path = folder / 'hand.yaml'
     if not yaml_path.is_file():
         raise InputError(f'{folder} has no hand.yaml')
     try:
-        description = yaml.safe_load(yaml_path.read_text()) or {}
+        if yaml_path.stat().st_size > MAX_FILE_BYTES:
+            raise InputError(f'{yaml_path} is larger than {MAX_FILE_BYTES} bytes')
+        description = yaml.safe_load(yaml_path.read_text(encoding='utf-8'))
+    except UnicodeDecodeError:
+        raise InputError(f'{yaml_path} is not UTF-8 text') from None
+    except OSError as exc:
+        raise InputError(f'cannot read {yaml_path}: {exc.strerror}') from None
     except yaml.YAMLError as exc:
         raise InputError(f'{yaml_path} is not valid YAML: {str(exc).splitlines()[0]}') from None
-    urdf_path = folder / description.get('urdf', 'hand.urdf')
+    if description is None:
+        description = {}
+    _check_description(description, yaml_path)
+    urdf = description.get('urdf', 'hand.urdf')
+    urdf_path = folder / urdf
+    # the URDF must be a file of the hand's own folder: a description cannot point elsewhere
+    if Path(urdf).is_absolute() or not _inside(urdf_path, folder):
+        raise InputError(f'{yaml_path}: urdf must name a file inside the hand folder')
     if not urdf_path.is_file():
         raise InputError(f'{folder} has no URDF {urdf_path.name}')
     root_link, joints = parse_urdf(urdf_path)
@@ -284,4 +320,73 @@ def read_hand(folder):
         unknown = set(shape) - known
         if unknown:
             raise InputError(f'{yaml_path}: preshape names unknown joints {sorted(unknown)}')
+    unknown = {k for k, (leader, _) in hand.mimic.items() if k not in known or leader not in known}
+    if unknown:
+        raise InputError(f'{yaml_path}: mimic names unknown joints {sorted(unknown)}')
+    try:
+        hand.closing_joints  # builds the closing rule's motors: every name and parameter known
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        if isinstance(exc, InputError):
+            raise
+        raise InputError(f'{yaml_path}: closing rule is malformed ({type(exc).__name__})') from None
     return hand
+
+
+def _inside(path, folder):
+    try:
+        Path(path).resolve().relative_to(Path(folder).resolve())
+    except ValueError:
+        return False
+    return True
+
+
+def _finite_number(value):
+    return (isinstance(value, (int, float)) and not isinstance(value, bool)
+            and math.isfinite(float(value)) and abs(float(value)) < 1e6)
+
+
+def _check_description(d, where):
+    """Types of the hand.yaml fields the code reads; one-line InputError on the first wrong one."""
+    def fail(what):
+        raise InputError(f'{where}: {what}')
+
+    if not isinstance(d, dict):
+        fail(f'must be a YAML mapping, not a {type(d).__name__}')
+    for key in ('name', 'title', 'urdf', 'variant_of'):
+        if key in d and not isinstance(d[key], str):
+            fail(f'{key} must be a string')
+    if 'name' in d and not d['name'].strip():
+        fail('name is empty')
+    if 'palm_offset' in d and not (_finite_number(d['palm_offset'])
+                                   and 0 <= d['palm_offset'] <= MAX_PALM_OFFSET):
+        fail(f'palm_offset must be a number in [0, {MAX_PALM_OFFSET}] m')
+    if 'friction' in d and not (_finite_number(d['friction']) and 0 <= d['friction'] <= 10):
+        fail('friction must be a number in [0, 10]')
+    for key in ('closing', 'fingers', 'constants', 'mimic', 'open', 'parameters',
+                'parameter_values'):
+        if key in d and d[key] is not None and not isinstance(d[key], dict):
+            fail(f'{key} must be a mapping')
+    if 'preshapes' in d:
+        shapes = d['preshapes']
+        if not isinstance(shapes, list) or not shapes:
+            fail('preshapes must be a non-empty list of mappings')
+        for shape in shapes:
+            if not isinstance(shape, dict) or not all(
+                    isinstance(k, str) and _finite_number(v) for k, v in shape.items()):
+                fail('each preshape must map joint names to numbers')
+    if isinstance(d.get('open'), dict) and not all(
+            isinstance(k, str) and _finite_number(v) for k, v in d['open'].items()):
+        fail('open must map joint names to numbers')
+    for k, v in (d.get('mimic') or {}).items():
+        if not (isinstance(v, list) and len(v) == 2 and isinstance(v[0], str)
+                and _finite_number(v[1])):
+            fail(f'mimic {k!r} must be [leader joint, multiplier]')
+    for k, v in (d.get('constants') or {}).items():
+        if v is not None and not (_finite_number(v) and v > 0):
+            fail(f'constants.{k} must be a positive number')
+    for k, v in (d.get('fingers') or {}).items():
+        if not (isinstance(v, dict) and isinstance(v.get('links'), list)
+                and all(isinstance(link, str) for link in v['links'])):
+            fail(f'finger {k!r} must have a list of link names')
+    if isinstance(d.get('closing'), dict) and not isinstance(d['closing'].get('rule'), str):
+        fail('closing.rule must be a string')

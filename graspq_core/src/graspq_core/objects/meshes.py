@@ -15,9 +15,43 @@ import trimesh
 from graspq_core.errors import InputError
 
 SUFFIXES = ('.obj', '.stl', '.ply')
+#: Largest mesh file read, bytes.
+MAX_MESH_BYTES = 256 * 2 ** 20
 #: Size limits of a graspable object, metres (largest bounding-box side).
 MAX_SIZE = 2.0
 MIN_SIZE = 0.01
+
+
+def _check_format(path):
+    """Refuse files that are not what their suffix says before trimesh guesses (it tries text
+    encodings with a module that is not installed, and reports that instead)."""
+    try:
+        size = path.stat().st_size
+        with open(path, 'rb') as f:
+            head = f.read(84)
+            if path.suffix.lower() == '.obj':
+                f.seek(0)
+                f.read(MAX_MESH_BYTES + 1).decode('utf-8')
+    except UnicodeDecodeError:
+        raise InputError(f'{path}: not an OBJ mesh (OBJ is UTF-8 text)') from None
+    except OSError as exc:
+        raise InputError(f'{path}: cannot read mesh ({exc.strerror})') from None
+    if size > MAX_MESH_BYTES:
+        raise InputError(f'{path}: mesh file larger than {MAX_MESH_BYTES // 2 ** 20} MiB')
+    suffix = path.suffix.lower()
+    if suffix == '.ply' and not head.startswith(b'ply'):
+        raise InputError(f'{path}: not a PLY mesh (no "ply" header)')
+    if suffix == '.stl':
+        binary = len(head) == 84 and size == 84 + 50 * int.from_bytes(head[80:84], 'little')
+        if not binary:
+            try:
+                ascii_stl = head.lstrip().startswith(b'solid') and (
+                    path.read_bytes().decode('ascii') is not None)
+            except UnicodeDecodeError:
+                ascii_stl = False
+            if not ascii_stl:
+                raise InputError(f'{path}: not an STL mesh (neither binary STL of the right '
+                                 'size nor ASCII STL)')
 
 
 def read_mesh(path, scale=1.0):
@@ -39,10 +73,13 @@ def read_mesh(path, scale=1.0):
         raise InputError(f'{path}: no such mesh file')
     if not np.isfinite(scale) or scale <= 0:
         raise InputError(f'mesh scale must be a positive number, got {scale}')
+    _check_format(path)
     try:
         mesh = trimesh.load(str(path), force='mesh', process=False)
     except Exception as exc:  # trimesh raises many types for corrupt files
-        raise InputError(f'{path}: cannot read mesh ({type(exc).__name__}: {exc})'.splitlines()[0])
+        reason = str(exc).splitlines()[0][:120] if str(exc) else type(exc).__name__
+        raise InputError(f'{path}: not a readable {path.suffix[1:].upper()} mesh '
+                         f'({reason})') from None
     if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
         raise InputError(f'{path}: mesh is empty (no faces)')
     if not np.all(np.isfinite(mesh.vertices)):
