@@ -70,19 +70,19 @@ def test_installed_node_runs_through_graspq_run(spawn, ros_env):
     """The installed object_tracker is found via the ament index and publishes poses."""
     rclpy = pytest.importorskip('rclpy')
     from geometry_msgs.msg import PoseStamped
-    from graspq_nodes.object_tracker import POSE_QOS
+    from graspq_nodes.qos import POSE
 
     path = find_executable('graspq_nodes', 'object_tracker')
     assert path.endswith(os.path.join('install', 'graspq_nodes', 'lib', 'graspq_nodes',
                                       'object_tracker'))
     proc = spawn([graspq_exe(), 'run', 'graspq_nodes', 'object_tracker', '--ros-args',
-                  '-p', 'rate_hz:=20.0', '-p', 'frame_id:=base_link',
+                  '-r', '__ns:=/graspq', '-p', 'rate_hz:=20.0', '-p', 'frame_id:=base_link',
                   '-p', "ground_truth_topic:=''"], 'tracker')
     rclpy.init()
     try:
         node = rclpy.create_node('tracker_probe')
         received = []
-        node.create_subscription(PoseStamped, '/graspq/object_pose', received.append, POSE_QOS)
+        node.create_subscription(PoseStamped, '/graspq/object_pose', received.append, POSE)
 
         def spin_until_three():
             rclpy.spin_once(node, timeout_sec=0.1)

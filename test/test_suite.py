@@ -52,6 +52,7 @@ def suite(tmp_path_factory, test_model):
     env = dict(os.environ)
     bag_dir = str(tmp / 'bags')
     argv = [graspq_exe(), 'up', '--log-dir', str(tmp / 'logs'),
+            '--data-dir', os.path.dirname(test_model), '--data-dir', str(tmp),
             '-p', f'success_predictor:model:={test_model}',
             '-p', f'grasp_executor:bag_dir:={bag_dir}', '-p', f'grasp_executor:object_id:={OBJECT}',
             '-p', f'grasp_executor:hand:={HAND}', '-p', 'candidate_generator:max_candidates:=40',
@@ -341,14 +342,14 @@ def test_relabel_offline_leaves_the_input_bag_alone(suite, tmp_path):
 
 def test_predictor_reload_refuses_a_bad_model_and_keeps_the_old_one(suite, tmp_path):
     node = suite['node']
-    bad_dir = tmp_path / 'bad_model'
+    bad_dir = suite['tmp'] / 'bad_model'  # in a data folder of the suite
     bad_dir.mkdir()
     (bad_dir / 'card.json').write_text('{"format": "something else"}')
 
     def set_model(path):
         req = SetParameters.Request(parameters=[Parameter(name='model', value=ParameterValue(
             type=ParameterType.PARAMETER_STRING, string_value=path))])
-        return call(node, SetParameters, '/success_predictor/set_parameters', req).results[0]
+        return call(node, SetParameters, '/graspq/success_predictor/set_parameters', req).results[0]
 
     refused = set_model(str(bad_dir))
     assert not refused.successful and refused.reason

@@ -1,6 +1,17 @@
 # Default parameters of the graspq node suite (graspq up / launch/graspq.launch.py load this file).
 # Units SI; frames named; see the README "ROS graph" section for topics and services.
-object_tracker:
+# Keys are /**/NODE so that they apply in any namespace (graspq up --namespace, launch argument).
+# Names of topics and services are relative to the node's namespace (/graspq by default).
+# Caps and file policy: docs/reliability.md. Every parameter is read-only at run time except the
+# success predictor's model.
+/**:
+  ros__parameters:
+    data_dirs: ['']                     # folders hands, meshes and models may be loaded from
+    fixed_frame: world                  # the one frame object poses may be given in
+    workspace_min: [-2.0, -2.0, -1.0]   # m, in fixed_frame
+    workspace_max: [2.0, 2.0, 2.0]
+    request_timeout: 120.0              # s a request may work before it is stopped
+/**/object_tracker:
   ros__parameters:
     rate_hz: 10.0
     frame_id: world
@@ -10,27 +21,31 @@ object_tracker:
     position_noise: 0.003               # m per axis (depth tracker, thesis 3.6)
     orientation_noise: 0.02             # rad per axis
     seed: 0
-    ground_truth_topic: /graspq/sim/object_pose_true
-candidate_generator:
+    ground_truth_topic: sim/object_pose_true
+/**/candidate_generator:
   ros__parameters:
     max_candidates: 200
+    max_candidates_limit: 2000          # cap: requests above it are refused
     publish: true
     table_clearance: 0.01               # m: with an object pose, drop hands reaching below the table
-metric_evaluator:
+/**/metric_evaluator:
   ros__parameters:
     friction: 0.4
-success_predictor:
+    max_candidates_limit: 2000
+/**/success_predictor:
   ros__parameters:
     model: ''                            # '' = the model shipped with graspq_core
-grasp_ranker:
+    max_evaluations_limit: 2000
+/**/grasp_ranker:
   ros__parameters:
     in_process: false
     max_candidates: 200
-    stage_timeout: 120.0
-    generate_candidates_service: /graspq/generate_candidates
-    evaluate_grasps_service: /graspq/evaluate_grasps
-    predict_grasps_service: /graspq/predict_grasps
-grasp_executor:
+    max_candidates_limit: 2000
+    stage_timeout: 60.0
+    generate_candidates_service: generate_candidates
+    evaluate_grasps_service: evaluate_grasps
+    predict_grasps_service: predict_grasps
+/**/grasp_executor:
   ros__parameters:
     object_id: bottle
     hand: barrett
@@ -39,3 +54,4 @@ grasp_executor:
     seed: 0
     pose_timeout: 5.0
     publish_rate_hz: 20.0
+    max_tries_limit: 20

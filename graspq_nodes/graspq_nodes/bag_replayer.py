@@ -9,12 +9,12 @@ The recorded durability is re-offered (transient_local for /tf_static).
 import importlib
 import time
 
-from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 
 from graspq_core.bags import bag_info, read_raw
 from graspq_core.errors import GraspqError, InputError
+from graspq_nodes.guard import GuardedNode
 from graspq_nodes.spin import declare, run
 
 
@@ -27,22 +27,29 @@ def message_class(msgtype):
         return None
 
 
-class BagReplayer(Node):
+class BagReplayer(GuardedNode):
 
     def __init__(self):
         super().__init__('bag_replayer')
-        self._bag = declare(self, 'bag', '', 'bag folder (or .mcap file) to play')
-        self._rate = declare(self, 'rate', 1.0, 'playback speed factor (> 0; 1 = recorded timing)')
-        self._topics = declare(self, 'topics', [''], "topics to play ([''] = all)")
-        self._delay = declare(self, 'start_delay', 1.0, 's to wait before playing')
+        ro = {'read_only': True}
+        self._bag = declare(self, 'bag', '', 'bag folder (or .mcap file) to play', **ro)
+        self._rate = declare(self, 'rate', 1.0, 'playback speed factor (> 0; 1 = recorded timing)',
+                             **ro)
+        self._topics = declare(self, 'topics', [''], "topics to play ([''] = all; recorded names "
+                               'are absolute: remap them with -r to play into another namespace)',
+                               **ro)
+        self._delay = declare(self, 'start_delay', 1.0, 's to wait before playing', **ro)
         self._wait_subs = declare(self, 'wait_for_subscribers', 10.0,
                                   'up to this many s more until every played topic has a '
-                                  'subscriber (0 = do not wait)')
-        self._exit = declare(self, 'exit_when_done', True, 'shut down after the last message')
+                                  'subscriber (0 = do not wait)', **ro)
+        self._exit = declare(self, 'exit_when_done', True, 'shut down after the last message',
+                             **ro)
         if not self._bag:
             raise InputError('parameter bag is required')
-        if not self._rate > 0:
-            raise InputError(f'rate must be > 0, got {self._rate}')
+        if not 0 < self._rate <= 1000:
+            raise InputError(f'rate must be in (0, 1000], got {self._rate}')
+        if not (0 <= self._delay <= 600 and 0 <= self._wait_subs <= 600):
+            raise InputError('start_delay and wait_for_subscribers must be in [0, 600] s')
         self._topic_publishers = {}
         self.played = 0
         self.skipped = set()
@@ -55,7 +62,7 @@ class BagReplayer(Node):
                                 'transient_local' if 'transient' in str(meta.get('durability'))
                                 else 'volatile')
         self._created = time.monotonic()
-        self._timer = self.create_timer(0.1, self._maybe_play)
+        self._timer = self.guarded_timer(0.1, self._maybe_play)
         self._started = False
 
     def _maybe_play(self):
@@ -88,6 +95,8 @@ class BagReplayer(Node):
         t0_bag, t0_wall = None, time.monotonic()
         try:
             for topic, msgtype, t_ns, raw, durability in read_raw(self._bag, topics):
+                if self.stopping.is_set():
+                    break
                 cls, pub = self._publisher(topic, msgtype, durability)
                 if pub is None:
                     continue
@@ -95,15 +104,17 @@ class BagReplayer(Node):
                     t0_bag = t_ns
                 delay = (t_ns - t0_bag) * 1e-9 / self._rate - (time.monotonic() - t0_wall)
                 if delay > 0:
-                    time.sleep(delay)
+                    self.stopping.wait(delay)
                 pub.publish(deserialize_message(raw, cls))
                 self.played += 1
         except GraspqError as exc:
             self.get_logger().error(str(exc))
+        except Exception as exc:  # noqa: BLE001 - a broken bag ends the playback, not the node
+            self.get_logger().error(f'playback stopped: {type(exc).__name__}: {exc}'[:300])
         self.get_logger().info(f'played {self.played} messages from {self._bag}'
                                + (f'; skipped {", ".join(sorted(self.skipped))}'
                                   if self.skipped else ''))
-        if self._exit:
+        if self._exit and not self.stopping.is_set():
             time.sleep(0.5)  # let the last messages leave before shutting down
             self.context.try_shutdown()  # spin ends with ExternalShutdownException: clean exit
 

@@ -1,14 +1,22 @@
-"""grasp_executor: action /graspq/execute_grasp, the ten-step lift protocol in pybullet.
+"""grasp_executor: action execute_grasp, the ten-step lift protocol in pybullet (names relative to
+the node's namespace, /graspq by default).
 
 Design: this node owns the simulation (arm, hand, table, free object). It publishes the object's
-ground-truth pose on /graspq/sim/object_pose_true; the object_tracker adds tracking noise and
-publishes /graspq/object_pose, and step 2 of each try plans with the first tracked pose that
-arrives after the step began (no pose within ``pose_timeout`` makes the try Not valid). Feedback
-is sent at each protocol step of each try; a cancel stops after the object is released. Every try
-is published on /graspq/experiments and written, as it finishes, to a rosbag2 MCAP bag under
-``bag_dir``.
+ground-truth pose on sim/object_pose_true; the object_tracker adds tracking noise and publishes
+object_pose, and step 2 of each try plans with the first tracked pose that arrives after the step
+began (no pose within ``pose_timeout`` makes the try Not valid). Feedback is sent at each protocol
+step of each try; a cancel stops after the object is released. Every try is published on
+experiments and written, as it finishes, to a rosbag2 MCAP bag under ``bag_dir``.
+
+Faults: a goal is checked (candidate, variant, tries against ``max_tries_limit``, object and hand
+under the file policy) and its scene is built before the scene of the previous goal is released,
+so a bad goal aborts with one line and the next good goal runs. An error inside a try aborts the
+goal with the tries done and rebuilds the scene for the next goal. On SIGINT / SIGTERM the running
+goal stops after its current step (the object released), is aborted with the tries done, and the
+node exits.
 """
 
+from collections import OrderedDict
 import os
 import threading
 import time
@@ -19,69 +27,87 @@ from graspq_msgs.msg import ExperimentalGrasp, GraspCandidateArray, GraspClass, 
 import numpy as np
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
-from rclpy.node import Node
 
-from graspq_core.errors import GraspqError, InputError
 from graspq_core.constants import GRASP_CLASSES, PROTOCOL_STEPS
+from graspq_core.errors import GraspqError, InputError
 from graspq_nodes import conversions as cv
-from graspq_nodes.candidate_generator import LATCHED
-from graspq_nodes.object_tracker import POSE_QOS
+from graspq_nodes import names, qos
+from graspq_nodes import validation as check
+from graspq_nodes.guard import GuardedNode, one_line
 from graspq_nodes.spin import declare, run
 
+#: Candidates remembered from the candidates topic (oldest forgotten first).
+KNOWN_CANDIDATES = 10_000
 
-class GraspExecutor(Node):
+
+class GraspExecutor(GuardedNode):
 
     def __init__(self):
         super().__init__('grasp_executor')
-        self._default_object = declare(self, 'object_id', 'bottle', 'object on the table')
-        self._default_hand = declare(self, 'hand', 'barrett', 'hand on the arm')
+        ro = {'read_only': True}
+        self._default_object = declare(self, 'object_id', 'bottle', 'object on the table', **ro)
+        self._default_hand = declare(self, 'hand', 'barrett', 'hand on the arm', **ro)
         self._bag_dir = declare(self, 'bag_dir', 'bags/executor',
-                                'directory under which each session writes its bag')
+                                'directory under which each session writes its bag', **ro)
         self._orientation = declare(self, 'orientation_id', 0,
-                                    'stable pose of the object on the table (gravity vector)')
-        self._seed = declare(self, 'seed', 0, 'seed of the arm positioning noise')
+                                    'stable pose of the object on the table (gravity vector)',
+                                    **ro)
+        self._seed = declare(self, 'seed', 0, 'seed of the arm positioning noise', **ro)
         self._pose_timeout = declare(self, 'pose_timeout', 5.0,
-                                     's to wait for a tracked pose in step 2')
-        rate = declare(self, 'publish_rate_hz', 20.0, 'rate of the ground-truth pose topic')
-        if not rate > 0 or not self._pose_timeout > 0:
-            raise InputError('publish_rate_hz and pose_timeout must be > 0')
+                                     's to wait for a tracked pose in step 2', **ro)
+        rate = declare(self, 'publish_rate_hz', 20.0, 'rate of the ground-truth pose topic', **ro)
+        self._max_tries = check.declare_cap(self, 'max_tries_limit', check.MAX_TRIES,
+                                            'tries per goal')
+        self._density = declare(self, 'mesh_density', 1000.0,
+                                'kg/m^3 of meshes loaded from data_dirs', **ro)
+        self.policy = check.declare_policy(self)
+        self.workspace = check.Workspace.declare(self)
+        if not 0 < rate <= 1000 or not 0 < self._pose_timeout <= 60:
+            raise InputError('publish_rate_hz must be in (0, 1000] and pose_timeout in (0, 60]')
+        if not 0 <= self._orientation <= 100 or not 0 <= self._seed <= check.MAX_SEED:
+            raise InputError('orientation_id must be in [0, 100] and seed >= 0')
         self._rng = np.random.default_rng(self._seed)
         self._sim = None          # (key, World, ArmKinematics)
         self._sim_lock = threading.Lock()
         self._truth = None        # latest ground-truth Pose (world frame)
-        self._tracked = None      # (receive time, PoseStamped)
+        self._tracked = None      # (receive time, Pose)
         self._tracked_event = threading.Condition()
-        self._known = {}          # candidate id -> GraspCandidate msg seen on /graspq/candidates
+        self._known = OrderedDict()  # candidate id -> GraspCandidate msg seen on candidates
         self._writer = None
         self._goals = 0
         self.bag_path = ''
-        self._truth_pub = self.create_publisher(PoseStamped, '/graspq/sim/object_pose_true',
-                                                POSE_QOS)
-        self._exp_pub = self.create_publisher(ExperimentalGrasp, '/graspq/experiments', 50)
+        self._truth_pub = self.create_publisher(PoseStamped, names.OBJECT_POSE_TRUE, qos.POSE)
+        self._exp_pub = self.create_publisher(ExperimentalGrasp, names.EXPERIMENTS, qos.RECORDS)
         topics = ReentrantCallbackGroup()
-        self.create_subscription(PoseStamped, '/graspq/object_pose', self._on_tracked, POSE_QOS,
-                                 callback_group=topics)
-        self.create_subscription(GraspCandidateArray, '/graspq/candidates', self._on_candidates,
-                                 LATCHED, callback_group=topics)
-        self.create_timer(1.0 / rate, self._publish_truth, callback_group=topics)
+        self.guarded_subscription(PoseStamped, names.OBJECT_POSE, self._on_tracked, qos.POSE,
+                                  callback_group=topics)
+        self.guarded_subscription(GraspCandidateArray, names.CANDIDATES, self._on_candidates,
+                                  qos.LATCHED, callback_group=topics)
+        self.guarded_timer(1.0 / rate, self._publish_truth, callback_group=topics)
         # Build the default scene now so the ground-truth pose (hence the tracked pose the ranker
         # plans with) is the real resting pose from the start.
         self._world(self._default_object, self._default_hand, 'light')
         self._action = ActionServer(
-            self, ExecuteGrasp, '/graspq/execute_grasp', self._execute,
-            goal_callback=lambda goal: GoalResponse.ACCEPT,
+            self, ExecuteGrasp, names.EXECUTE_GRASP, self._execute,
+            goal_callback=self._on_goal,
             cancel_callback=lambda handle: CancelResponse.ACCEPT,
             callback_group=MutuallyExclusiveCallbackGroup())  # one goal runs at a time
 
     # --- topics ---------------------------------------------------------------------------------
     def _on_tracked(self, msg):
+        pose = self.workspace.object_pose(msg, 'tracked object pose')
         with self._tracked_event:
-            self._tracked = (time.monotonic(), msg)
+            self._tracked = (time.monotonic(), pose)
             self._tracked_event.notify_all()
 
     def _on_candidates(self, msg):
+        check.count(len(msg.candidates), check.MAX_CANDIDATES, 'the published candidate set')
         for c in msg.candidates:
-            self._known[c.id] = c
+            if c.id and len(c.id) <= 256:
+                self._known[c.id] = c
+                self._known.move_to_end(c.id)
+        while len(self._known) > KNOWN_CANDIDATES:
+            self._known.popitem(last=False)
 
     def _publish_truth(self):
         truth = self._truth
@@ -95,26 +121,56 @@ class GraspExecutor(Node):
         self._truth_pub.publish(cv.pose_to_msg(true_pose, self.get_clock().now().to_msg()))
         with self._tracked_event:
             fresh = self._tracked_event.wait_for(
-                lambda: self._tracked is not None and self._tracked[0] > asked + 0.05,
+                lambda: self.stopping.is_set() or (self._tracked is not None
+                                                   and self._tracked[0] > asked + 0.05),
                 timeout=self._pose_timeout)
-            if not fresh:
+            if not fresh or self.stopping.is_set():
                 return None
-            return cv.pose_from_msg(self._tracked[1])
+            return self._tracked[1]
+
+    def begin_stop(self):
+        super().begin_stop()
+        with self._tracked_event:
+            self._tracked_event.notify_all()
 
     # --- simulation -----------------------------------------------------------------------------
+    def _load_object(self, object_id, variant):
+        from graspq_core.objects import BUILTINS, load_object
+        key = self.policy.object(object_id)
+        if key in BUILTINS:
+            return load_object(key, variant=variant)
+        if variant != 'light':
+            raise InputError(f'variant {variant!r}: meshes from data_dirs have one mass only')
+        return load_object(key, density=self._density)
+
     def _world(self, object_id, hand, variant):
+        """The scene for a goal; a new one is built before the old one is released, so a goal
+        that cannot be set up leaves the current scene working."""
         from graspq_core.execution.arm import ArmKinematics
         from graspq_core.simulation.world import World
-        from graspq_core.objects import load_object
         key = (object_id, hand, variant)
         if self._sim is None or self._sim[0] != key:
-            if self._sim is not None:
-                self._sim[1].close()
-            obj = load_object(object_id, variant=variant)
-            world = World.create(obj, hand)
-            self._sim = (key, world, ArmKinematics(world.urdf_path, world.cfg.arm))
-            self._truth = cv_pose(world.resting_pose(self._orientation))
+            from graspq_core.hands import load_hand
+            obj = self._load_object(object_id, variant)
+            world = World.create(obj, load_hand(self.policy.hand(hand)))
+            try:
+                sim = (key, world, ArmKinematics(world.urdf_path, world.cfg.arm))
+                truth = cv_pose(world.resting_pose(self._orientation))
+            except BaseException:
+                world.close()
+                raise
+            old, self._sim, self._truth = self._sim, sim, truth
+            if old is not None:
+                old[1].close()
         return self._sim[1], self._sim[2]
+
+    def _drop_world(self):
+        if self._sim is not None:
+            try:
+                self._sim[1].close()
+            except Exception:  # noqa: BLE001 - a broken scene is thrown away either way
+                pass
+            self._sim = None
 
     def _bag(self):
         from graspq_core.bags import BagWriter
@@ -130,42 +186,62 @@ class GraspExecutor(Node):
         if self._writer is not None:
             self._writer.close()
             self._writer = None
-        if self._sim is not None:
-            self._sim[1].close()
-            self._sim = None
+        self._drop_world()
 
     # --- the action -----------------------------------------------------------------------------
+    def _on_goal(self, goal):
+        return GoalResponse.REJECT if self.stopping.is_set() else GoalResponse.ACCEPT
+
     def _candidate(self, goal):
         c = goal.candidate
         if not c.hand_pose.header.frame_id:
             if c.id not in self._known:
-                raise InputError(f'unknown candidate {c.id!r}: send the full candidate or one '
-                                 'published on /graspq/candidates')
+                raise InputError(f'unknown candidate {c.id[:80]!r}: send the full candidate or '
+                                 'one published on candidates')
             c = self._known[c.id]
-        candidate = cv.candidate_from_msg(c)
-        if candidate.pose.frame_id != 'object':
-            raise InputError('candidate hand_pose must be in the object frame')
-        return candidate
+        return check.candidate(c)
+
+    def _setup(self, goal):
+        candidate = self._candidate(goal)
+        variant = goal.variant or 'light'
+        if variant not in ('light', 'heavy'):
+            raise InputError(f"variant must be 'light' or 'heavy', not {variant[:40]!r}")
+        if goal.max_tries > self._max_tries or goal.min_tries > self._max_tries:
+            raise InputError(f'at most {self._max_tries} tries per goal '
+                             f'(max_tries_limit), got {max(goal.min_tries, goal.max_tries)}')
+        from graspq_core.execution.clusters import StopRule
+        rule = StopRule(goal.min_tries or 3, goal.max_tries or 5).validate()
+        object_id = candidate.object_id or self._default_object
+        hand = candidate.hand or self._default_hand
+        with self._sim_lock:
+            world, kin = self._world(object_id, hand, variant)
+        unknown = set(candidate.preshape) - set(world.hand.joint_names)
+        if unknown:
+            raise InputError(f'candidate {candidate.id}: preshape names joints the hand does not '
+                             f'have: {", ".join(sorted(unknown)[:3])}')
+        return candidate, variant, rule, world, kin
 
     def _execute(self, handle):
-        from graspq_core.execution.clusters import StopRule, run_cluster
-        from graspq_core.labels import label
+        with self.busy():
+            try:
+                return self._execute_goal(handle)
+            except Exception as exc:  # noqa: BLE001 - no goal ends the node
+                message = self.report('execute_grasp', exc)
+                result = ExecuteGrasp.Result(success=False, message=message)
+                result.bag_path = self.bag_path
+                handle.abort()
+                return result
+
+    def _execute_goal(self, handle):
+        from graspq_core.execution.clusters import run_cluster
         from graspq_core.execution.protocol import run_try
-        goal = handle.request
+        from graspq_core.labels import label
         result = ExecuteGrasp.Result()
         try:
-            candidate = self._candidate(goal)
-            variant = goal.variant or 'light'
-            if variant not in ('light', 'heavy'):
-                raise InputError(f"variant must be 'light' or 'heavy', not {variant!r}")
-            rule = StopRule(goal.min_tries or 3, goal.max_tries or 5).validate()
-            object_id = candidate.object_id or self._default_object
-            hand = candidate.hand or self._default_hand
-            with self._sim_lock:
-                world, kin = self._world(object_id, hand, variant)
+            candidate, variant, rule, world, kin = self._setup(handle.request)
         except GraspqError as exc:
             handle.abort()
-            result.success, result.message = False, str(exc)
+            result.success, result.message = False, one_line(exc)
             return result
 
         def on_step(step, try_index):
@@ -177,6 +253,7 @@ class GraspExecutor(Node):
         self._goals += 1
         cluster_id = f'{candidate.id}/o{self._orientation}/{variant}'
         goal_tag = f'{time.strftime("%H%M%S")}-{self._goals}'
+        done = []
 
         def run_one(try_index):
             # the same candidate may be executed by several goals: try ids stay unique
@@ -184,23 +261,40 @@ class GraspExecutor(Node):
                    'try_id': f'{cluster_id}/g{goal_tag}/t{try_index}'}
             tried = run_try(world, kin, candidate, orientation_id=self._orientation,
                             rng=self._rng, try_index=try_index, ids=ids, on_step=on_step,
-                            cancel=lambda: handle.is_cancel_requested,
+                            cancel=lambda: handle.is_cancel_requested or self.stopping.is_set(),
                             estimate_pose=self._estimate_pose)
             if not tried.cancelled:
                 writer.write_try(tried.record, tried.stream)
                 self._exp_pub.publish(cv.experimental_grasp_to_msg(
                     tried.record, self.get_clock().now().to_msg()))
+                done.append(tried.record)
             self._truth = cv_pose(world.object_pose())
             return tried
 
+        failure = None
         with self._sim_lock:
-            tries = run_cluster(run_one, rule)
-        records = [t.record for t in tries if not t.cancelled]
+            try:
+                run_cluster(run_one, rule)
+            except Exception as exc:  # noqa: BLE001 - the scene may be broken: rebuild it
+                failure = exc
+                self._drop_world()
+        records = list(done)
         result.tries = [cv.experimental_grasp_to_msg(r) for r in records]
         result.cluster_label = GraspClass(value=GRASP_CLASSES.index(
             label([r.score for r in records]) or 'UNLABELED'))
         result.bag_path = self.bag_path
-        if handle.is_cancel_requested or any(t.cancelled for t in tries):
+        if failure is not None:
+            handle.abort()
+            result.success = False
+            result.message = (f'aborted after {len(records)} tries: '
+                              f'{self.report("execute_grasp", failure)}')
+            return result
+        if self.stopping.is_set():
+            handle.abort()
+            result.success = False
+            result.message = f'aborted: the node is shutting down ({len(records)} tries done)'
+            return result
+        if handle.is_cancel_requested:
             handle.canceled()
             result.success, result.message = False, f'cancelled after {len(records)} tries'
             return result

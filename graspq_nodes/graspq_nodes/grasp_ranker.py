@@ -1,136 +1,197 @@
-"""grasp_ranker: service /graspq/rank_grasps, "rank grasps for object".
+"""grasp_ranker: service rank_grasps, "rank grasps for object" (names relative to the node's
+namespace, /graspq by default).
 
 It composes the other stages through their services (names are parameters), so another candidate
 generator or predictor can be plugged in; ``in_process: true`` runs the same stages in this
 process instead (no generator / evaluator / predictor nodes needed). The ranked grasps are
-published as markers on /graspq/ranked_grasps/markers, coloured by predicted success.
+published as markers on ranked_grasps/markers, coloured by predicted success.
+
+A stage that does not answer within ``stage_timeout``, disappears from the graph while it works on
+a request (its node stopped or was restarted) or answers an error gives the caller
+``success = false`` naming the stage; the wait also ends when the caller goes away, the request's
+own deadline passes or the node stops.
 """
 
 import threading
+import time
 
 from geometry_msgs.msg import PoseStamped
 from graspq_msgs.msg import GraspEvaluation, RankedGrasp
 from graspq_msgs.srv import EvaluateGrasps, GenerateCandidates, PredictGrasps, RankGrasps
-import numpy as np
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.node import Node
 from visualization_msgs.msg import MarkerArray
 
 from graspq_core.errors import GraspqError, InputError
 from graspq_core.ranking import GraspPipeline
 from graspq_nodes import conversions as cv
+from graspq_nodes import names, qos
+from graspq_nodes import validation as check
+from graspq_nodes.guard import Cancelled, GuardedNode
 from graspq_nodes.markers import grasp_markers
-from graspq_nodes.object_tracker import POSE_QOS
+from graspq_nodes.policy import check_name
 from graspq_nodes.spin import declare, run
+
+#: Seconds between two looks at a stage's presence while waiting for its answer.
+PRESENCE_POLL = 0.2
 
 
 class StageError(GraspqError):
-    """A stage service failed or did not answer."""
+    """A stage service failed, went away or did not answer."""
 
 
-class GraspRanker(Node):
+class GraspRanker(GuardedNode):
 
     def __init__(self):
         super().__init__('grasp_ranker')
         self._in_process = declare(self, 'in_process', False,
-                                   'run the stages in this process instead of calling services')
+                                   'run the stages in this process instead of calling services',
+                                   read_only=True)
         self._default_candidates = declare(self, 'max_candidates', 200,
-                                           'candidates generated per request when it says 0')
-        self._timeout = declare(self, 'stage_timeout', 120.0, 'seconds to wait for each stage')
-        names = {s: declare(self, f'{s}_service', f'/graspq/{s}', f'service of the {s} stage')
-                 for s in ('generate_candidates', 'evaluate_grasps', 'predict_grasps')}
-        model = declare(self, 'model', '', "in-process mode: model directory ('' = default)")
+                                           'candidates generated per request when it says 0',
+                                           read_only=True)
+        self._cap = check.declare_cap(self, 'max_candidates_limit', check.MAX_CANDIDATES,
+                                      'candidates per request')
+        check.count(self._default_candidates, self._cap, 'max_candidates')
+        self._timeout = declare(self, 'stage_timeout', 60.0, 's to wait for each stage',
+                                read_only=True)
+        check.finite(self._timeout, 'stage_timeout', 0.1, 3600.0)
+        self.workspace = check.Workspace.declare(self)
+        services = {s: declare(self, f'{s}_service', s, f'service of the {s} stage',
+                               read_only=True)
+                    for s in (names.GENERATE_CANDIDATES, names.EVALUATE_GRASPS,
+                              names.PREDICT_GRASPS)}
+        model = declare(self, 'model', '', "in-process mode: model directory in data_dirs ('' = "
+                        'the shipped model)', read_only=True)
         self._latest_pose = None
         self._pose_lock = threading.Lock()
         group = ReentrantCallbackGroup()
         if self._in_process:
-            from graspq_nodes.success_predictor import load_predictor
-            self.pipeline = GraspPipeline()
-            self.predictor, self.model_id = load_predictor(model)
+            from graspq_nodes.stage import Stage
+            from graspq_nodes.success_predictor import load_allowed
+            self.stage = Stage(self, GraspPipeline())
+            self.pipeline = self.stage.pipeline
+            self.predictor, self.model_id = load_allowed(self.stage.policy, model)
         else:
             self._stage_clients = {
-                'generate': self.create_client(GenerateCandidates, names['generate_candidates'],
+                'generate': self.create_client(GenerateCandidates,
+                                               services[names.GENERATE_CANDIDATES],
                                                callback_group=group),
-                'evaluate': self.create_client(EvaluateGrasps, names['evaluate_grasps'],
+                'evaluate': self.create_client(EvaluateGrasps, services[names.EVALUATE_GRASPS],
                                                callback_group=group),
-                'predict': self.create_client(PredictGrasps, names['predict_grasps'],
+                'predict': self.create_client(PredictGrasps, services[names.PREDICT_GRASPS],
                                               callback_group=group)}
-        self._markers = self.create_publisher(MarkerArray, '/graspq/ranked_grasps/markers', 10)
-        self.create_subscription(PoseStamped, '/graspq/object_pose', self._on_pose, POSE_QOS,
-                                 callback_group=group)
-        self.create_service(RankGrasps, '/graspq/rank_grasps', self._on_rank, callback_group=group)
+        self._markers = self.create_publisher(MarkerArray, names.MARKERS, qos.MARKERS)
+        self.guarded_subscription(PoseStamped, names.OBJECT_POSE, self._on_pose, qos.POSE,
+                                  callback_group=group)
+        self.guarded_service(RankGrasps, names.RANK_GRASPS, self._on_rank, callback_group=group)
 
     def _on_pose(self, msg):
+        pose = self.workspace.object_pose(msg, 'tracked object pose')
         with self._pose_lock:
-            self._latest_pose = msg
+            self._latest_pose = pose
 
     def _object_pose(self, request):
         if request.object_pose.header.frame_id:
-            return cv.pose_from_msg(request.object_pose)
+            return self.workspace.object_pose(request.object_pose)
         with self._pose_lock:
             latest = self._latest_pose
         if latest is None:
-            raise InputError('no object pose given and none received on /graspq/object_pose')
-        return cv.pose_from_msg(latest)
+            raise InputError(f'no object pose given and none received on '
+                             f'{self.resolve_topic_name(names.OBJECT_POSE)}')
+        return latest
 
-    def _call(self, name, request):
+    # --- the stages through their services ------------------------------------------------------
+    def _call(self, name, request, work):
         client = self._stage_clients[name]
-        if not client.wait_for_service(timeout_sec=min(5.0, self._timeout)):
-            raise StageError(f'{client.srv_name} is not available')
+        srv = self.resolve_service_name(client.srv_name)
+        end = min(time.monotonic() + self._timeout, work.deadline)
+        while not client.wait_for_service(timeout_sec=0.2):
+            work.check()
+            if time.monotonic() > min(end, work.started + 5.0):
+                raise StageError(f'{srv} is not available')
         done = threading.Event()
         future = client.call_async(request)
         future.add_done_callback(lambda _: done.set())
-        if not done.wait(self._timeout):
+        try:
+            while not done.wait(PRESENCE_POLL):
+                work.check()
+                if time.monotonic() > end:
+                    raise StageError(f'{srv} did not answer in '
+                                     f'{min(self._timeout, work.timeout):g} s')
+                if not client.service_is_ready():
+                    raise StageError(f'{srv} went away while working on the request '
+                                     '(its node stopped or restarted)')
+        except (StageError, Cancelled):
             client.remove_pending_request(future)
-            raise StageError(f'{client.srv_name} did not answer in {self._timeout:.0f} s')
+            raise
         response = future.result()
+        if response is None:
+            raise StageError(f'{srv} gave no answer')
         if not response.success:
-            raise StageError(f'{client.srv_name}: {response.message}')
+            raise StageError(f'{srv}: {response.message}')
         return response
 
-    def _rank_services(self, request, object_pose):
+    def _rank_services(self, request, object_pose, n_candidates, seed, work):
         """(list of (evaluation msg, prediction msg) by predicted success, n_cand, n_eval)."""
         gen = self._call('generate', GenerateCandidates.Request(
             object_id=request.object_id, hand=request.hand,
             object_pose=cv.pose_to_msg(object_pose), quiet=True,
-            max_candidates=request.max_candidates or self._default_candidates, seed=request.seed))
+            max_candidates=n_candidates, seed=seed), work)
         candidates = gen.candidates.candidates
         if not candidates:
             return [], 0, 0
         ev = self._call('evaluate', EvaluateGrasps.Request(object_id=request.object_id,
-                                                           candidates=candidates))
+                                                           candidates=candidates), work)
         closed = [e for e in ev.evaluations if e.closure_status == GraspEvaluation.CLOSURE_OK]
         if not closed:
             return [], len(candidates), 0
-        pr = self._call('predict', PredictGrasps.Request(evaluations=closed))
+        pr = self._call('predict', PredictGrasps.Request(evaluations=closed), work)
+        if len(pr.predictions) != len(closed):
+            raise StageError('the predictor answered another number of predictions')
         pairs = sorted(zip(closed, pr.predictions), key=lambda ep: -ep[1].success_probability)
         return pairs, len(candidates), len(closed)
 
-    def _rank_in_process(self, request, object_pose):
-        ranked, n_cand, n_eval = self.pipeline.rank(
-            request.object_id, request.hand, self.predictor, max_grasps=1 << 30,
-            max_candidates=request.max_candidates or self._default_candidates, seed=request.seed,
-            object_pose=object_pose)
+    # --- the same stages in this process ----------------------------------------------------------
+    def _rank_in_process(self, request, object_pose, n_candidates, seed, work):
+        """The steps of GraspPipeline.rank, with the request's bounds checked between blocks."""
+        from graspq_nodes.metric_evaluator import BLOCK
+        from graspq_nodes.success_predictor import predict_rows
+        object_key, _ = self.stage.object(request.object_id)
+        hand_key, _ = self.stage.hand(request.hand)
+        candidates = self.pipeline.generate(object_key, hand_key, n_candidates, seed,
+                                            object_pose)
+        closures = []
+        for start in range(0, len(candidates), BLOCK):
+            work.check()
+            closures += self.pipeline.evaluate(object_key, candidates[start:start + BLOCK])
+        usable = [(c, r) for c, r in zip(candidates, closures)
+                  if r.status == 'ok' and r.metrics is not None]
+        rows = [{**r.metrics.raw, 'force_closure': r.metrics.force_closure} for _, r in usable]
+        predictions = predict_rows(self.predictor, rows)
+        order = sorted(range(len(usable)), key=lambda i: -predictions[i]['success_probability'])
         stamp = self.get_clock().now().to_msg()
-        pairs = [(cv.evaluation_to_msg(cv.candidate_to_msg(r.candidate), r.closure, stamp),
-                  cv.prediction_to_msg(r.candidate.id, r.prediction, self.model_id))
-                 for r in ranked]
-        return pairs, n_cand, n_eval
+        pairs = []
+        for i in order:
+            c, r = usable[i]
+            pairs.append((cv.evaluation_to_msg(cv.candidate_to_msg(c), r, stamp),
+                          cv.prediction_to_msg(c.id, predictions[i], self.model_id)))
+        return pairs, len(candidates), len(usable)
 
-    def _on_rank(self, request, response):
-        try:
-            if request.max_grasps == 0:
-                raise InputError('max_grasps must be > 0')
-            if not 0.0 <= request.min_success_probability <= 1.0:
-                raise InputError('min_success_probability must be in [0, 1]')
-            if not request.object_id or not request.hand:
-                raise InputError('object_id and hand are required')
-            object_pose = self._object_pose(request)
-            rank = self._rank_in_process if self._in_process else self._rank_services
-            pairs, response.n_candidates, response.n_evaluated = rank(request, object_pose)
-        except GraspqError as exc:
-            response.success, response.message = False, str(exc)
-            return response
+    def _on_rank(self, request, response, work):
+        if request.max_grasps == 0:
+            raise InputError('max_grasps must be > 0')
+        check.count(request.max_grasps, check.MAX_GRASPS, 'max_grasps')
+        check.finite(request.min_success_probability, 'min_success_probability', 0.0, 1.0)
+        if not request.object_id or not request.hand:
+            raise InputError('object_id and hand are required')
+        check_name(request.object_id, 'object_id')
+        check_name(request.hand, 'hand')
+        seed = check.seed(request.seed)
+        n_candidates = check.count(request.max_candidates or self._default_candidates, self._cap,
+                                   'max_candidates')
+        object_pose = self._object_pose(request)
+        rank = self._rank_in_process if self._in_process else self._rank_services
+        pairs, n_cand, n_eval = rank(request, object_pose, n_candidates, seed, work)
         stamp = self.get_clock().now().to_msg()
         kept, poses = [], []
         for evaluation, prediction in pairs:
@@ -141,6 +202,7 @@ class GraspRanker(Node):
             poses.append(pose)
             if len(kept) >= request.max_grasps:
                 break
+        response.n_candidates, response.n_evaluated = n_cand, n_eval
         for i, ((evaluation, prediction), pose) in enumerate(zip(kept, poses)):
             response.grasps.append(RankedGrasp(rank=i + 1, evaluation=evaluation,
                                                prediction=prediction,
@@ -148,15 +210,15 @@ class GraspRanker(Node):
         self._markers.publish(grasp_markers(poses, [p.success_probability for _, p in kept],
                                             object_pose.frame_id, stamp))
         response.success = True
-        response.message = (f'{len(kept)} grasps ranked of {response.n_evaluated} closed '
-                            f'({response.n_candidates} candidates)')
+        response.message = (f'{len(kept)} grasps ranked of {n_eval} closed '
+                            f'({n_cand} candidates)')
         return response
 
 
 def main(args=None):
     # Each RankGrasps call blocks one thread while it waits for the stages' answers, which other
     # threads receive: enough threads for concurrent calls.
-    return run(GraspRanker, args, threads=16)
+    return run(GraspRanker, args, threads=24)
 
 
 if __name__ == '__main__':

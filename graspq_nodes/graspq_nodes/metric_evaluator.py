@@ -1,108 +1,125 @@
-"""metric_evaluator: service /graspq/evaluate_grasps; evaluates /graspq/candidates onto
-/graspq/evaluations; re-evaluates recorded tries from /graspq/experiments onto
-/graspq/experiments/evaluated (bag replay relabelling).
+"""metric_evaluator: service evaluate_grasps; evaluates the sets published on candidates onto
+evaluations; re-evaluates recorded tries from experiments onto experiments/evaluated (bag replay
+relabelling). Names are relative to the node's namespace (/graspq by default).
+
+A request is checked whole before any closure runs: one malformed candidate (NaN or non-unit
+pose, a hand pose far from the object, unknown hand or joints, another object) answers
+``success = false`` naming it. The closures run in blocks and stop when the request's deadline
+passes, its caller goes away or the node stops.
 """
 
 from graspq_msgs.msg import ExperimentalGrasp, GraspCandidateArray, GraspEvaluationArray
 from graspq_msgs.srv import EvaluateGrasps
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
-from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from graspq_core.errors import GraspqError, InputError
 from graspq_core.ranking import GraspPipeline
 from graspq_core.relabel import recompute_metrics
 from graspq_nodes import conversions as cv
+from graspq_nodes import names, qos
+from graspq_nodes import validation as check
+from graspq_nodes.guard import GuardedNode, Work
 from graspq_nodes.spin import declare, run
+from graspq_nodes.stage import Stage
 
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: Candidates closed between two checks of a request's bounds.
+BLOCK = 8
 
 
-class MetricEvaluator(Node):
+class MetricEvaluator(GuardedNode):
 
     def __init__(self, pipeline=None):
         super().__init__('metric_evaluator')
-        self._friction = declare(self, 'friction', 0.4, 'Coulomb friction for the metrics (> 0)')
-        if not self._friction > 0:
-            raise InputError(f'friction must be > 0, got {self._friction}')
-        self.pipeline = pipeline or GraspPipeline()
-        self._eval_pub = self.create_publisher(GraspEvaluationArray, '/graspq/evaluations', LATCHED)
-        self._exp_pub = self.create_publisher(ExperimentalGrasp, '/graspq/experiments/evaluated', 50)
-        self.create_service(EvaluateGrasps, '/graspq/evaluate_grasps', self._on_evaluate,
-                            callback_group=ReentrantCallbackGroup())
+        self._friction = declare(self, 'friction', 0.4, 'Coulomb friction for the metrics (> 0)',
+                                 read_only=True)
+        if not 0 < self._friction <= check.MAX_FRICTION:
+            raise InputError(f'friction must be in (0, {check.MAX_FRICTION:g}], '
+                             f'got {self._friction}')
+        self._cap = check.declare_cap(self, 'max_candidates_limit', check.MAX_CANDIDATES,
+                                      'candidates per request or published set')
+        self.stage = Stage(self, pipeline or GraspPipeline())
+        self.pipeline = self.stage.pipeline
+        self._eval_pub = self.create_publisher(GraspEvaluationArray, names.EVALUATIONS,
+                                               qos.LATCHED)
+        self._exp_pub = self.create_publisher(ExperimentalGrasp, names.EXPERIMENTS_EVALUATED,
+                                              qos.RECORDS)
+        self.guarded_service(EvaluateGrasps, names.EVALUATE_GRASPS, self._on_evaluate,
+                             callback_group=ReentrantCallbackGroup())
         topics = MutuallyExclusiveCallbackGroup()
-        self.create_subscription(GraspCandidateArray, '/graspq/candidates', self._on_candidates,
-                                 LATCHED, callback_group=topics)
-        self.create_subscription(ExperimentalGrasp, '/graspq/experiments', self._on_experiment,
-                                 50, callback_group=topics)
+        self.guarded_subscription(GraspCandidateArray, names.CANDIDATES, self._on_candidates,
+                                  qos.LATCHED, callback_group=topics)
+        self.guarded_subscription(ExperimentalGrasp, names.EXPERIMENTS, self._on_experiment,
+                                  qos.RECORDS, callback_group=topics)
 
-    def evaluate(self, object_id, candidate_msgs, friction=0.0):
-        """Candidate messages -> GraspEvaluation messages (errors per entry, never raised)."""
-        stamp = self.get_clock().now().to_msg()
-        out, parsed = [None] * len(candidate_msgs), []
-        for i, msg in enumerate(candidate_msgs):
-            try:
-                c = cv.candidate_from_msg(msg)
-                if c.pose.frame_id != 'object':
-                    raise InputError(f'candidate {c.id}: hand_pose must be in the object frame')
-                if object_id and c.object_id and c.object_id != object_id:
-                    raise InputError(f'candidate {c.id} is for {c.object_id}, not {object_id}')
-                self.pipeline.hand(c.hand)
-                parsed.append((i, c))
-            except GraspqError as exc:
-                out[i] = cv.error_evaluation(msg, str(exc))
-        if parsed:
-            results = self.pipeline.evaluate(object_id or parsed[0][1].object_id,
-                                             [c for _, c in parsed], friction or self._friction)
-            for (i, _), result in zip(parsed, results):
-                out[i] = cv.evaluation_to_msg(candidate_msgs[i], result, stamp)
-        return out
+    def _parse(self, object_key, obj, msg, what):
+        hand_key, hand = self.stage.hand(msg.hand)
+        c = check.candidate(msg, what, hand)
+        if c.object_id and c.object_id not in (obj.id, object_key):
+            raise InputError(f'{what} {c.id!r} is for {c.object_id}, not {obj.id}')
+        c.hand = hand_key
+        return c
 
-    def _on_evaluate(self, request, response):
+    def _closures(self, object_key, candidates, friction, work):
+        """Closure results of candidates, BLOCK at a time, checking ``work`` between blocks."""
+        results = []
+        for start in range(0, len(candidates), BLOCK):
+            work.check()
+            results += self.pipeline.evaluate(object_key, candidates[start:start + BLOCK],
+                                              friction)
+        return results
+
+    def _on_evaluate(self, request, response, work):
         if not request.candidates:
-            response.success, response.message = False, 'no candidates to evaluate'
-            return response
-        if request.friction < 0:
-            response.success, response.message = False, 'friction must be >= 0 (0 = default)'
-            return response
-        try:
-            self.pipeline.object(request.object_id or request.candidates[0].object_id)
-            response.evaluations = self.evaluate(request.object_id, request.candidates,
-                                                 request.friction)
-        except GraspqError as exc:
-            response.success, response.message = False, str(exc)
-            return response
+            raise InputError('no candidates to evaluate')
+        check.count(len(request.candidates), self._cap, 'the number of candidates')
+        check.finite(request.friction, 'friction (0 = default)', 0.0, check.MAX_FRICTION)
+        object_key, obj = self.stage.object(request.object_id
+                                            or request.candidates[0].object_id)
+        candidates = [self._parse(object_key, obj, msg, f'candidates[{i}]')
+                      for i, msg in enumerate(request.candidates)]
+        results = self._closures(object_key, candidates, request.friction or self._friction,
+                                 work)
+        stamp = self.get_clock().now().to_msg()
+        response.evaluations = [cv.evaluation_to_msg(msg, r, stamp)
+                                for msg, r in zip(request.candidates, results)]
         ok = sum(e.closure_status == 0 for e in response.evaluations)
         response.success = True
         response.message = f'{ok} of {len(response.evaluations)} candidates closed on the object'
         return response
 
     def _on_candidates(self, msg):
+        """A published set: every entry gets an evaluation, a malformed one an error entry."""
         if not msg.candidates:
             return
-        try:
-            evaluations = self.evaluate(msg.candidates[0].object_id, msg.candidates)
-        except GraspqError as exc:
-            self.get_logger().error(f'cannot evaluate the published candidates: {exc}')
-            return
-        out = GraspEvaluationArray(evaluations=evaluations)
-        out.header.frame_id = 'object'
-        out.header.stamp = self.get_clock().now().to_msg()
-        self._eval_pub.publish(out)
+        check.count(len(msg.candidates), self._cap, 'the published candidate set')
+        object_key, obj = self.stage.object(msg.candidates[0].object_id)
+        out, parsed = [None] * len(msg.candidates), []
+        for i, c in enumerate(msg.candidates):
+            try:
+                parsed.append((i, self._parse(object_key, obj, c, 'candidate')))
+            except GraspqError as exc:
+                out[i] = cv.error_evaluation(c, str(exc))
+        work = Work(self, self.request_timeout)
+        results = self._closures(object_key, [c for _, c in parsed], self._friction, work)
+        stamp = self.get_clock().now().to_msg()
+        for (i, _), result in zip(parsed, results):
+            out[i] = cv.evaluation_to_msg(msg.candidates[i], result, stamp)
+        array = GraspEvaluationArray(evaluations=out)
+        array.header.frame_id = 'object'
+        array.header.stamp = stamp
+        self._eval_pub.publish(array)
 
     def _on_experiment(self, msg):
-        try:
-            record = cv.experimental_grasp_from_msg(msg)
-            record = recompute_metrics(record, friction=self._friction, pipeline=self.pipeline)
-        except GraspqError as exc:
-            self.get_logger().error(f'cannot re-evaluate try {msg.try_id}: {exc}')
-            return
+        check.contacts(msg.contacts, f'try {msg.try_id}')
+        self.stage.object(msg.object_id)
+        self.stage.hand(msg.hand)
+        record = cv.experimental_grasp_from_msg(msg)
+        record = recompute_metrics(record, friction=self._friction, pipeline=self.pipeline)
         self._exp_pub.publish(cv.experimental_grasp_to_msg(record, msg.header.stamp))
 
 
 def main(args=None):
-    return run(MetricEvaluator, args)
+    return run(MetricEvaluator, args, threads=4)
 
 
 if __name__ == '__main__':

@@ -1,66 +1,77 @@
-"""object_tracker: publishes the tracked object pose on /graspq/object_pose.
+"""object_tracker: publishes the tracked object pose on object_pose (relative to the node's
+namespace, /graspq by default).
 
 It adds tracking noise to the ground-truth pose of the simulated scene: the pose received on
 ``ground_truth_topic`` (published by the executor's simulation), or, with ``ground_truth_topic``
 empty, the static pose given by parameters. With a ground-truth topic it publishes nothing until
 the first ground truth arrives: a tracker that has not seen the object has no estimate to give,
-and a made-up pose would let the ranker plan against it. In a real stack, remap an external tracker to /graspq/object_pose instead.
+and a made-up pose would let the ranker plan against it. In a real stack, remap an external
+tracker to object_pose instead. Poses outside the fixed frame or the workspace are ignored (with a
+warning).
 
 QoS: reliable, volatile, keep last 5: compatible with reliable and best-effort subscribers.
 """
 
 from geometry_msgs.msg import PoseStamped
 import numpy as np
-from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from graspq_core.errors import InputError
 from graspq_core.tracking import noisy_pose, TrackingNoise
 from graspq_core.types import Pose
-from graspq_nodes.conversions import pose_from_msg, pose_to_msg
+from graspq_nodes import names, qos
+from graspq_nodes import validation as check
+from graspq_nodes.conversions import pose_to_msg
+from graspq_nodes.guard import GuardedNode
 from graspq_nodes.spin import declare, run
 
-POSE_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
-                      history=HistoryPolicy.KEEP_LAST, depth=5)
 
-
-class ObjectTracker(Node):
+class ObjectTracker(GuardedNode):
     """Publish the noisy object pose at a fixed rate."""
 
     def __init__(self):
         super().__init__('object_tracker')
-        rate = declare(self, 'rate_hz', 10.0, 'publishing rate, Hz (> 0)')
-        frame = declare(self, 'frame_id', 'world', 'frame of the published pose (world or base_link)')
-        declare(self, 'object_id', 'bottle', 'object being tracked (informative)')
+        ro = {'read_only': True}
+        rate = declare(self, 'rate_hz', 10.0, 'publishing rate, Hz (> 0)', **ro)
+        frame = declare(self, 'frame_id', 'world', 'frame of the published pose (the fixed '
+                        'frame)', **ro)
+        declare(self, 'object_id', 'bottle', 'object being tracked (informative)', **ro)
         position = declare(self, 'position', [0.5, 0.0, 0.3],
                            'static ground-truth position (x, y, z), m (used when '
-                           'ground_truth_topic is empty)')
+                           'ground_truth_topic is empty)', **ro)
         orientation = declare(self, 'orientation', [0.0, 0.0, 0.0, 1.0],
                               'static ground-truth quaternion (x, y, z, w) (used when '
-                              'ground_truth_topic is empty)')
+                              'ground_truth_topic is empty)', **ro)
         self._noise = TrackingNoise(
-            declare(self, 'position_noise', 0.003, 'tracking noise, m per axis'),
-            declare(self, 'orientation_noise', 0.02, 'tracking noise, rad per axis')).validate()
-        self._rng = np.random.default_rng(declare(self, 'seed', 0, 'seed of the noise generator'))
-        truth_topic = declare(self, 'ground_truth_topic', '/graspq/sim/object_pose_true',
-                              'ground-truth pose from the simulation ("" = static pose only)')
-        if not rate > 0:
-            raise InputError(f'rate_hz must be > 0, got {rate}')
+            declare(self, 'position_noise', 0.003, 'tracking noise, m per axis', **ro),
+            declare(self, 'orientation_noise', 0.02, 'tracking noise, rad per axis', **ro)
+        ).validate()
+        self._rng = np.random.default_rng(check.seed(
+            declare(self, 'seed', 0, 'seed of the noise generator', **ro)))
+        truth_topic = declare(self, 'ground_truth_topic', names.OBJECT_POSE_TRUE,
+                              'ground-truth pose from the simulation ("" = static pose only)',
+                              **ro)
+        self.workspace = check.Workspace.declare(self)
+        if not 0 < rate <= 1000:
+            raise InputError(f'rate_hz must be in (0, 1000], got {rate}')
         if len(position) != 3 or len(orientation) != 4:
             raise InputError('position needs 3 values and orientation 4 (x, y, z, w)')
         q = np.array(orientation, float)
-        if not np.isclose(np.linalg.norm(q), 1.0, atol=1e-3):
+        if not (np.isfinite(q).all() and np.isclose(np.linalg.norm(q), 1.0, atol=1e-3)):
             raise InputError('orientation is not a unit quaternion')
-        # with a ground-truth topic, nothing is known until its first message
-        self._truth = None if truth_topic else Pose(np.array(position, float), q, frame)
-        self._publisher = self.create_publisher(PoseStamped, '/graspq/object_pose', POSE_QOS)
+        self.workspace = check.Workspace(frame, self.workspace.low, self.workspace.high)
+        # the static pose is checked either way; with a ground-truth topic, nothing is known
+        # until its first message
+        static = self.workspace.object_pose(pose_to_msg(Pose(np.array(position, float), q, frame)),
+                                            'position')
+        self._truth = None if truth_topic else static
+        self._publisher = self.create_publisher(PoseStamped, names.OBJECT_POSE, qos.POSE)
         if truth_topic:
-            self.create_subscription(PoseStamped, truth_topic, self._on_truth, POSE_QOS)
-        self.create_timer(1.0 / rate, self._publish)
+            self.guarded_subscription(PoseStamped, truth_topic, self._on_truth, qos.POSE)
+        self.guarded_timer(1.0 / rate, self._publish)
 
     def _on_truth(self, msg):
         try:
-            self._truth = pose_from_msg(msg)
+            self._truth = self.workspace.object_pose(msg, 'ground-truth pose')
         except InputError as exc:
             self.get_logger().warning(f'ignoring ground-truth pose: {exc}')
 

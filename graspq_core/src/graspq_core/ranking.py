@@ -76,6 +76,11 @@ class GraspPipeline:
         with self._lock:
             self._objects[(object_id, None)] = obj
 
+    def register_hand(self, name, hand):
+        """Make a hand loaded elsewhere (e.g. under a node's file policy) available as ``name``."""
+        with self._lock:
+            self._hands[name] = hand
+
     def hand(self, name):
         from graspq_core.hands import load_hand
         with self._lock:

@@ -1,11 +1,17 @@
 """``graspq up``: start the whole node suite as separate processes; Ctrl-C stops it cleanly.
 
 The stand-in for ``ros2 launch graspq_nodes graspq.launch.py`` on machines without launch. Each
-node is started as ``<prefix>/lib/graspq_nodes/<node> --ros-args --params-file <file>``, resolved
-through the ament index like ``graspq run``; on SIGINT / SIGTERM every node gets SIGINT and is
-waited for (killed after ``--grace`` seconds).
+node is started as ``<prefix>/lib/graspq_nodes/<node> --ros-args -r __ns:=<namespace>
+--params-file <file>``, resolved through the ament index like ``graspq run``, in the namespace
+``/graspq`` unless ``--namespace`` says otherwise (so two suites can share one graph).
+
+Faults: a node that exits on its own is restarted (at most ``--max-restarts`` times per node,
+each logged; past that the suite stops with status 1). Every node gets SIGTERM when ``graspq up``
+dies, however it dies (parent-death signal), so no node outlives it. On SIGINT / SIGTERM / SIGHUP
+every node gets SIGINT and is waited for (killed after ``--grace`` seconds).
 """
 
+import ctypes
 import os
 import signal
 import subprocess
@@ -17,6 +23,9 @@ from graspq_core.errors import InputError
 
 SUITE = ('object_tracker', 'candidate_generator', 'metric_evaluator', 'success_predictor',
          'grasp_ranker', 'grasp_executor')
+NODES = SUITE + ('bag_replayer',)
+DEFAULT_NAMESPACE = '/graspq'
+_PR_SET_PDEATHSIG = 1
 
 
 def default_params_file():
@@ -24,67 +33,179 @@ def default_params_file():
                         'graspq.yaml')
 
 
-def start_suite(nodes=SUITE, params_file=None, log_dir=None, extra_args=()):
-    """Start the nodes; returns a list of (name, Popen)."""
-    params_file = params_file or default_params_file()
-    if not os.path.isfile(params_file):
-        raise InputError(f'parameter file {params_file} does not exist')
-    procs = []
-    for name in nodes:
-        argv = [find_executable('graspq_nodes', name), '--ros-args', '--params-file', params_file,
-                *extra_args]
+def check_namespace(namespace):
+    """A ROS namespace: absolute, segments of letters, digits and underscores."""
+    import re
+    if not re.fullmatch(r'/([A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*)?', namespace or ''):
+        raise InputError(f'--namespace must look like /name or /a/b, got {namespace!r}')
+    return namespace
+
+
+def _die_with_parent(parent):
+    """preexec_fn: SIGTERM this child when the parent dies (Linux), even by SIGKILL."""
+    try:
+        prctl = ctypes.CDLL(None, use_errno=True).prctl  # looked up before the fork
+    except (OSError, AttributeError):
+        return None
+
+    def setup():
+        prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+        if os.getppid() != parent:  # the parent died before prctl took effect
+            os.kill(os.getpid(), signal.SIGTERM)
+    return setup
+
+
+def _split_overrides(extra_args):
+    """(per-node {node: [-p, NAME:=VALUE, ...]}, arguments for every node).
+
+    ``-p NODE:NAME:=VALUE`` is how ROS names a node's parameter on a shared command line, but rcl
+    matches NODE against the fully qualified name, which a namespace changes; each such override
+    goes to its node's process only, as ``-p NAME:=VALUE``.
+    """
+    per_node, common = {}, []
+    args = list(extra_args)
+    i = 0
+    while i < len(args):
+        a = args[i]
+        if a == '-p' and i + 1 < len(args):
+            value = args[i + 1]
+            head, sep, rest = value.partition(':')
+            if sep and head in NODES and not rest.startswith('='):
+                per_node.setdefault(head, []).extend(['-p', rest])
+            else:
+                common.extend(['-p', value])
+            i += 2
+            continue
+        common.append(a)
+        i += 1
+    return per_node, common
+
+
+class Suite:
+    """The suite's processes: start, watch (restart the dead, bounded), stop."""
+
+    def __init__(self, nodes=SUITE, params_file=None, log_dir=None, extra_args=(),
+                 namespace=DEFAULT_NAMESPACE, max_restarts=3, log=None):
+        self.nodes = list(nodes)
+        self.params_file = params_file or default_params_file()
+        if not os.path.isfile(self.params_file):
+            raise InputError(f'parameter file {self.params_file} does not exist')
+        self.log_dir = log_dir
+        self.namespace = check_namespace(namespace)
+        self.per_node, self.common = _split_overrides(extra_args)
+        self.max_restarts = max_restarts
+        self.restarts = {n: 0 for n in self.nodes}
+        self.procs = {}
+        self.log = log or (lambda text: print(f'graspq up: {text}', file=sys.stderr, flush=True))
+
+    def argv(self, name):
+        return [find_executable('graspq_nodes', name), '--ros-args',
+                '-r', f'__ns:={self.namespace}', '--params-file', self.params_file,
+                *self.common, *self.per_node.get(name, [])]
+
+    def start(self, name):
         out = None
-        if log_dir:
-            os.makedirs(log_dir, exist_ok=True)
-            out = open(os.path.join(log_dir, f'{name}.log'), 'ab')
-        procs.append((name, subprocess.Popen(argv, stdout=out, stderr=subprocess.STDOUT if out
-                                             else None, start_new_session=True)))
-    return procs
+        if self.log_dir:
+            os.makedirs(self.log_dir, exist_ok=True)
+            out = open(os.path.join(self.log_dir, f'{name}.log'), 'ab')
+        try:
+            self.procs[name] = subprocess.Popen(
+                self.argv(name), stdout=out, stderr=subprocess.STDOUT if out else None,
+                start_new_session=True, preexec_fn=_die_with_parent(os.getpid()))
+        finally:
+            if out is not None:
+                out.close()  # the child has its own copy
+        return self.procs[name]
+
+    def start_all(self):
+        for name in self.nodes:
+            self.start(name)
+        return self
+
+    def watch(self):
+        """Restart nodes that exited. Returns False once one has used up its restarts."""
+        for name, p in list(self.procs.items()):
+            code = p.poll()
+            if code is None:
+                continue
+            if self.restarts[name] >= self.max_restarts:
+                self.log(f'{name} exited with {code}; restarted {self.restarts[name]} times '
+                         'already, stopping the suite')
+                return False
+            self.restarts[name] += 1
+            self.log(f'{name} exited with {code}; restarting it '
+                     f'({self.restarts[name]} of {self.max_restarts})')
+            self.start(name)
+        return True
+
+    def stop(self, grace=10.0):
+        """SIGINT every node, wait up to ``grace`` s, then SIGKILL the rest. Returns exit codes."""
+        return stop_suite(list(self.procs.items()), grace)
+
+
+def start_suite(nodes=SUITE, params_file=None, log_dir=None, extra_args=(),
+                namespace=DEFAULT_NAMESPACE):
+    """Start the nodes (no restarts); returns a list of (name, Popen) for :func:`stop_suite`."""
+    suite = Suite(nodes, params_file, log_dir, extra_args, namespace).start_all()
+    return list(suite.procs.items())
 
 
 def stop_suite(procs, grace=10.0):
     """SIGINT every node, wait up to ``grace`` s, then SIGKILL the rest. Returns exit codes."""
     for _, p in procs:
         if p.poll() is None:
-            os.killpg(p.pid, signal.SIGINT)
+            try:
+                os.killpg(p.pid, signal.SIGINT)
+            except ProcessLookupError:
+                pass
     end = time.monotonic() + grace
     codes = {}
     for name, p in procs:
         try:
             codes[name] = p.wait(max(0.1, end - time.monotonic()))
         except subprocess.TimeoutExpired:
-            os.killpg(p.pid, signal.SIGKILL)
+            try:
+                os.killpg(p.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
             codes[name] = p.wait()
     return codes
 
 
 def _run(args):
     nodes = [n.strip() for n in args.nodes.split(',') if n.strip()] if args.nodes else list(SUITE)
-    unknown = sorted(set(nodes) - set(SUITE) - {'bag_replayer'})
+    unknown = sorted(set(nodes) - set(NODES))
     if unknown:
         raise InputError(f'unknown node {unknown[0]}; the suite is {", ".join(SUITE)}')
+    if args.max_restarts < 0:
+        raise InputError('--max-restarts must be >= 0')
     extra = [a for p in args.param for a in ('-p', p)]
-    procs = start_suite(nodes, args.params, args.log_dir, extra)
-    print(f'graspq up: started {", ".join(f"{n} (pid {p.pid})" for n, p in procs)}; '
-          'Ctrl-C stops', file=sys.stderr)
-    stopping = {'flag': False}
+    if args.data_dir:
+        dirs = [os.path.abspath(d) for d in args.data_dir]
+        missing = [d for d in dirs if not os.path.isdir(d)]
+        if missing:
+            raise InputError(f'--data-dir {missing[0]} is not a folder')
+        extra += ['-p', 'data_dirs:=[' + ','.join(f"'{d}'" for d in dirs) + ']']
+    stopping = {'signal': None}
 
     def _stop(signum, frame):
-        stopping['flag'] = True
+        stopping['signal'] = signum
 
-    signal.signal(signal.SIGINT, _stop)
-    signal.signal(signal.SIGTERM, _stop)
+    for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(s, _stop)
+    suite = Suite(nodes, args.params, args.log_dir, extra, args.namespace, args.max_restarts)
+    suite.start_all()
+    print(f'graspq up: started {", ".join(f"{n} (pid {p.pid})" for n, p in suite.procs.items())}'
+          f' in {suite.namespace}; Ctrl-C stops', file=sys.stderr, flush=True)
     status = 0
-    while not stopping['flag']:
-        dead = [(n, p.returncode) for n, p in procs if p.poll() is not None]
-        if dead:
-            print(f'graspq up: {dead[0][0]} exited with {dead[0][1]}; stopping the suite',
-                  file=sys.stderr)
+    while stopping['signal'] is None:
+        if not suite.watch():
             status = 1
             break
         time.sleep(0.2)
-    codes = stop_suite(procs, args.grace)
-    print('graspq up: stopped ' + ', '.join(f'{n}={c}' for n, c in codes.items()), file=sys.stderr)
+    codes = suite.stop(args.grace)
+    print('graspq up: stopped ' + ', '.join(f'{n}={c}' for n, c in codes.items()),
+          file=sys.stderr, flush=True)
     return status
 
 
@@ -93,9 +214,17 @@ def register(subparsers):
                                    description=__doc__.split('\n\n')[0])
     parser.add_argument('--nodes', help=f'comma-separated subset (default: {",".join(SUITE)})')
     parser.add_argument('--params', help='ROS parameter file (default: the installed '
-                                         'graspq_nodes/config/graspq.yaml)')
+                                         'graspq_nodes/config/graspq.yaml; use /**/NODE: keys so '
+                                         'that they match under any namespace)')
+    parser.add_argument('--namespace', default=DEFAULT_NAMESPACE,
+                        help='ROS namespace of every node (default /graspq)')
+    parser.add_argument('--data-dir', action='append', default=[], metavar='DIR',
+                        help='a folder hands, meshes and models may be loaded from (repeatable; '
+                             'default: built-ins only)')
     parser.add_argument('--log-dir', help='write each node\'s output to DIR/<node>.log')
     parser.add_argument('-p', '--param', action='append', default=[], metavar='NODE:NAME:=VALUE',
                         help='override a parameter, e.g. success_predictor:model:=/path/model')
     parser.add_argument('--grace', type=float, default=10.0, help='seconds to wait on Ctrl-C')
+    parser.add_argument('--max-restarts', type=int, default=3,
+                        help='restarts per node before the suite stops (default 3)')
     parser.set_defaults(func=_run)
