@@ -1,4 +1,9 @@
-"""Shared fixtures for the end-to-end tests (real rclpy, nodes in separate processes)."""
+"""Shared fixtures for the end-to-end tests (real rclpy, nodes in separate processes).
+
+``suite`` is one ``graspq up`` for the whole session (the suite, corpus and concurrency tests
+share it); its client node lives in a context of its own, so tests that init and shut down the
+default rclpy context do not disturb it.
+"""
 
 import os
 import random
@@ -6,6 +11,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import pytest
@@ -88,3 +94,148 @@ def wait_for(predicate, timeout=20.0, period=0.05):
 def graspq_exe():
     """The ``graspq`` console script of this venv."""
     return shutil.which('graspq') or os.path.join(os.path.dirname(sys.executable), 'graspq')
+
+
+OBJECT, HAND = 'bottle', 'barrett'  # upright: reachable top and side grasps
+
+
+class Client:
+    """An rclpy node in its own context, spun by a multi-threaded executor in a thread."""
+
+    def __init__(self, name):
+        import rclpy
+        from rclpy.executors import MultiThreadedExecutor
+        self.context = rclpy.Context()
+        self.context.init()
+        self.node = rclpy.create_node(name, context=self.context)
+        self.executor = MultiThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
+        self.thread.start()
+
+    def close(self):
+        self.executor.shutdown()
+        self.node.destroy_node()
+        self.context.try_shutdown()
+
+
+@pytest.fixture(scope='session')
+def test_model(tmp_path_factory):
+    """A small, quickly trained model (synthetic campaign) so the suite does not depend on the
+    shipped model's training."""
+    from graspq_core.learning.synthetic import write_synthetic_campaign
+    root = tmp_path_factory.mktemp('model')
+    write_synthetic_campaign(str(root / 'data'))
+    out = subprocess.run([graspq_exe(), 'train', '--data', str(root / 'data'), '--out',
+                          str(root / 'model'), '--classifier', 'logreg', '--grid', 'none',
+                          '--folds', '3', '--json'], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    return str(root / 'model')
+
+
+@pytest.fixture(scope='session')
+def suite(tmp_path_factory, test_model, ros_env):
+    """The six nodes under `graspq up` in /graspq, with the test model; the data folders are the
+    model's folder and the suite's own tmp folder (``tmp``, where tests put hands and models)."""
+    pytest.importorskip('rclpy')
+    from geometry_msgs.msg import PoseStamped
+    from graspq_msgs.action import ExecuteGrasp
+    from graspq_msgs.srv import RankGrasps
+    from rclpy.action import ActionClient
+    tmp = tmp_path_factory.mktemp('suite')
+    (tmp / 'data').mkdir()
+    bag_dir = str(tmp / 'bags')
+    argv = [graspq_exe(), 'up', '--log-dir', str(tmp / 'logs'),
+            '--data-dir', os.path.dirname(test_model), '--data-dir', str(tmp / 'data'),
+            '-p', f'success_predictor:model:={test_model}',
+            '-p', f'grasp_executor:bag_dir:={bag_dir}', '-p', f'grasp_executor:object_id:={OBJECT}',
+            '-p', f'grasp_executor:hand:={HAND}', '-p', 'candidate_generator:max_candidates:=40',
+            '-p', 'object_tracker:rate_hz:=20.0']
+    proc = Process(argv, str(tmp / 'up.log'), env=dict(os.environ))
+    client = Client('suite_test_client')
+    node = client.node
+    info = {'node': node, 'tmp': tmp, 'data': tmp / 'data', 'bag_dir': bag_dir, 'proc': proc,
+            'model': test_model, 'logs': tmp / 'logs'}
+    rank_client = node.create_client(RankGrasps, '/graspq/rank_grasps')
+    assert rank_client.wait_for_service(timeout_sec=90), proc.output()
+    action = ActionClient(node, ExecuteGrasp, '/graspq/execute_grasp')
+    assert action.wait_for_server(timeout_sec=90), proc.output()
+    info['action'] = action
+    poses = []   # the ranker plans with the tracked pose: wait until the tracker publishes one
+    sub = node.create_subscription(PoseStamped, '/graspq/object_pose', poses.append, 10)
+    assert wait_for(lambda: poses, 30), proc.output()
+    node.destroy_subscription(sub)
+    time.sleep(0.2)   # the ranker's subscription gets it too
+    yield info
+    client.close()
+    assert proc.stop(30) == 0, proc.output()
+    log = proc.output()
+    assert 'exited with' not in log, log
+
+
+def call(node, srv_type, name, request, timeout=300.0):
+    """Call a service and return its response (asserts it answers within ``timeout`` s)."""
+    client = node.create_client(srv_type, name)
+    assert client.wait_for_service(timeout_sec=30.0), f'{name} not available'
+    future = client.call_async(request)
+    assert wait_for(future.done, timeout, 0.02), f'{name} did not answer'
+    node.destroy_client(client)
+    return future.result()
+
+
+def rank_request(**kw):
+    from graspq_msgs.srv import RankGrasps
+    req = RankGrasps.Request(object_id=kw.pop('object_id', OBJECT), hand=kw.pop('hand', HAND),
+                             max_grasps=kw.pop('max_grasps', 5),
+                             max_candidates=kw.pop('max_candidates', 40), seed=kw.pop('seed', 3))
+    for k, v in kw.items():
+        setattr(req, k, v)
+    return req
+
+
+def rank(node, **kw):
+    from graspq_msgs.srv import RankGrasps
+    return call(node, RankGrasps, '/graspq/rank_grasps', rank_request(**kw))
+
+
+def world_pose(x=0.6, y=0.0, z=0.0, frame='world'):
+    from geometry_msgs.msg import PoseStamped
+    pose = PoseStamped()
+    pose.header.frame_id = frame
+    pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = x, y, z
+    pose.pose.orientation.w = 1.0
+    return pose
+
+
+def execute(suite, goal, feedback=None, cancel_when=None, timeout=600):
+    """Send a goal to the suite's executor; returns the result (status in suite['last_status'])."""
+    handle_future = suite['action'].send_goal_async(
+        goal, feedback_callback=(lambda f: feedback.append(f.feedback)) if feedback is not None
+        else None)
+    assert wait_for(handle_future.done, 30)
+    handle = handle_future.result()
+    assert handle.accepted
+    if cancel_when is not None:
+        assert wait_for(cancel_when, 120), 'cancel condition never met'
+        cancel = handle.cancel_goal_async()
+        assert wait_for(cancel.done, 30)
+    result_future = handle.get_result_async()
+    assert wait_for(result_future.done, timeout)
+    suite['last_status'] = result_future.result().status
+    return result_future.result().result
+
+
+def top_down_goal(min_tries=3, max_tries=3):
+    """An ExecuteGrasp goal for a top-down grasp of OBJECT with HAND (feasible for the arm)."""
+    from graspq_core.execution.handmade import top_down_candidate
+    from graspq_core.simulation.world import World
+    from graspq_core.objects import load_object
+    from graspq_msgs.action import ExecuteGrasp
+    from graspq_nodes.conversions import candidate_to_msg
+    world = World.create(load_object(OBJECT, variant='light'), HAND)
+    try:
+        candidate = top_down_candidate(world, candidate_id='top-down-test')
+    finally:
+        world.close()
+    return ExecuteGrasp.Goal(candidate=candidate_to_msg(candidate), variant='light',
+                             min_tries=min_tries, max_tries=max_tries)

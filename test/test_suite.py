@@ -9,97 +9,23 @@ import math
 import os
 import subprocess
 import sys
-import threading
 import time
 
 import pytest
 
-from conftest import graspq_exe, Process, ROOT, wait_for
+from conftest import (call, execute as _execute, graspq_exe, HAND, OBJECT,  # noqa: F401
+                      Process, rank, ROOT, top_down_goal as _top_down_goal, wait_for)
 
 rclpy = pytest.importorskip('rclpy')
 from geometry_msgs.msg import PoseStamped  # noqa: E402
 from graspq_msgs.action import ExecuteGrasp  # noqa: E402
 from graspq_msgs.msg import ExperimentalGrasp, GraspClass, ProtocolStep  # noqa: E402
-from graspq_msgs.srv import (EvaluateGrasps, GenerateCandidates, PredictGrasps,  # noqa: E402
-                             RankGrasps)
+from graspq_msgs.srv import EvaluateGrasps, GenerateCandidates, PredictGrasps  # noqa: E402
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue  # noqa: E402
 from rcl_interfaces.srv import SetParameters  # noqa: E402
-from rclpy.action import ActionClient  # noqa: E402
-from rclpy.executors import MultiThreadedExecutor  # noqa: E402
 from visualization_msgs.msg import Marker, MarkerArray  # noqa: E402
 
 pytestmark = pytest.mark.ros
-OBJECT, HAND = 'bottle', 'barrett'  # upright: reachable top and side grasps
-
-
-@pytest.fixture(scope='module')
-def test_model(tmp_path_factory):
-    """A small, quickly trained model (synthetic campaign) so the suite does not depend on the
-    shipped model's training."""
-    from graspq_core.learning.synthetic import write_synthetic_campaign
-    root = tmp_path_factory.mktemp('model')
-    write_synthetic_campaign(str(root / 'data'))
-    out = subprocess.run([graspq_exe(), 'train', '--data', str(root / 'data'), '--out',
-                          str(root / 'model'), '--classifier', 'logreg', '--grid', 'none',
-                          '--folds', '3', '--json'], capture_output=True, text=True, timeout=600)
-    assert out.returncode == 0, out.stderr
-    return str(root / 'model')
-
-
-@pytest.fixture(scope='module')
-def suite(tmp_path_factory, test_model):
-    tmp = tmp_path_factory.mktemp('suite')
-    env = dict(os.environ)
-    bag_dir = str(tmp / 'bags')
-    argv = [graspq_exe(), 'up', '--log-dir', str(tmp / 'logs'),
-            '--data-dir', os.path.dirname(test_model), '--data-dir', str(tmp),
-            '-p', f'success_predictor:model:={test_model}',
-            '-p', f'grasp_executor:bag_dir:={bag_dir}', '-p', f'grasp_executor:object_id:={OBJECT}',
-            '-p', f'grasp_executor:hand:={HAND}', '-p', 'candidate_generator:max_candidates:=40',
-            '-p', 'object_tracker:rate_hz:=20.0']
-    proc = Process(argv, str(tmp / 'up.log'), env=env)
-    rclpy.init()
-    node = rclpy.create_node('suite_test_client')
-    executor = MultiThreadedExecutor()
-    executor.add_node(node)
-    spinner = threading.Thread(target=executor.spin, daemon=True)
-    spinner.start()
-    info = {'node': node, 'tmp': tmp, 'bag_dir': bag_dir, 'proc': proc, 'model': test_model}
-    client = node.create_client(RankGrasps, '/graspq/rank_grasps')
-    assert client.wait_for_service(timeout_sec=90), proc.output()
-    action = ActionClient(node, ExecuteGrasp, '/graspq/execute_grasp')
-    assert action.wait_for_server(timeout_sec=90), proc.output()
-    info['action'] = action
-    poses = []   # the ranker plans with the tracked pose: wait until the tracker publishes one
-    sub = node.create_subscription(PoseStamped, '/graspq/object_pose', poses.append, 10)
-    assert wait_for(lambda: poses, 30), proc.output()
-    node.destroy_subscription(sub)
-    time.sleep(0.2)   # the ranker's subscription gets it too
-    yield info
-    executor.shutdown()
-    node.destroy_node()
-    rclpy.try_shutdown()
-    assert proc.stop(30) == 0, proc.output()
-    log = proc.output()
-    assert 'exited with' not in log, log
-
-
-def call(node, srv_type, name, request, timeout=300.0):
-    client = node.create_client(srv_type, name)
-    assert client.wait_for_service(timeout_sec=30.0), f'{name} not available'
-    future = client.call_async(request)
-    assert wait_for(future.done, timeout, 0.02), f'{name} did not answer'
-    node.destroy_client(client)
-    return future.result()
-
-
-def rank(node, **kw):
-    req = RankGrasps.Request(object_id=kw.pop('object_id', OBJECT), hand=kw.pop('hand', HAND),
-                             max_grasps=kw.pop('max_grasps', 5),
-                             max_candidates=kw.pop('max_candidates', 40), seed=kw.pop('seed', 3))
-    for k, v in kw.items():
-        setattr(req, k, v)
-    return call(node, RankGrasps, '/graspq/rank_grasps', req)
 
 
 def test_rank_grasps_order_fields_and_markers(suite):
@@ -133,52 +59,6 @@ def test_rank_grasps_order_fields_and_markers(suite):
     node.destroy_subscription(sub)
 
 
-def _resting_pose_msg():
-    from graspq_core.objects import load_object
-    from graspq_core.simulation.world import World
-    from graspq_core.types import Pose
-    from graspq_nodes.conversions import pose_to_msg
-    world = World.create(load_object(OBJECT, variant='light'), HAND, arm=False)
-    try:
-        return pose_to_msg(Pose.from_matrix(world.resting_pose(0), 'world'))
-    finally:
-        world.close()
-
-
-def test_concurrent_rank_calls_are_answered_correctly(suite):
-    node = suite['node']
-    pose = _resting_pose_msg()   # one pose for all: the tracked one is noisy
-    requests = [dict(seed=11, max_grasps=6, object_pose=pose),
-                dict(seed=12, max_grasps=6, object_pose=pose),
-                dict(seed=11, max_grasps=6, hand='sdh', object_pose=pose)]
-    serial = [rank(node, **dict(r)) for r in requests]
-    results = [None] * len(requests)
-
-    def worker(i):
-        results[i] = rank(node, **dict(requests[i]))
-
-    threads = [threading.Thread(target=worker, args=(i,)) for i in range(len(requests))]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join(300)
-    # pybullet contact caching makes a closure depend slightly on what was closed before it in
-    # the same client, so near-equal probabilities may swap; a race (answers mixed between
-    # requests) would show as other candidates, other hands or other counts.
-    for i, r in enumerate(results):
-        assert r is not None and r.success, r and r.message
-        assert r.n_candidates == serial[i].n_candidates
-        assert abs(r.n_evaluated - serial[i].n_evaluated) <= 1
-        ids = {g.evaluation.candidate.id for g in r.grasps}
-        expected = {g.evaluation.candidate.id for g in serial[i].grasps}
-        assert len(ids & expected) >= len(expected) // 2
-        p = [g.prediction.success_probability for g in r.grasps]
-        assert p == sorted(p, reverse=True)
-    assert all(g.evaluation.candidate.hand == 'sdh' for g in results[2].grasps)
-    assert not ({g.evaluation.candidate.id for g in results[0].grasps}
-                & {g.evaluation.candidate.id for g in results[1].grasps})  # other seeds
-
-
 def test_bad_requests_get_clear_answers_and_the_nodes_keep_serving(suite):
     node = suite['node']
     bad = rank(node, object_id='no_such_object')
@@ -209,37 +89,6 @@ def test_bad_requests_get_clear_answers_and_the_nodes_keep_serving(suite):
     result = _execute(suite, goal)
     assert not result.success and 'unknown candidate' in result.message
     assert rank(node, max_grasps=1).success  # still serving
-
-
-def _execute(suite, goal, feedback=None, cancel_when=None, timeout=600):
-    handle_future = suite['action'].send_goal_async(
-        goal, feedback_callback=(lambda f: feedback.append(f.feedback)) if feedback is not None
-        else None)
-    assert wait_for(handle_future.done, 30)
-    handle = handle_future.result()
-    assert handle.accepted
-    if cancel_when is not None:
-        assert wait_for(cancel_when, 120), 'cancel condition never met'
-        cancel = handle.cancel_goal_async()
-        assert wait_for(cancel.done, 30)
-    result_future = handle.get_result_async()
-    assert wait_for(result_future.done, timeout)
-    suite['last_status'] = result_future.result().status
-    return result_future.result().result
-
-
-def _top_down_goal(min_tries=3, max_tries=3):
-    from graspq_core.execution.handmade import top_down_candidate
-    from graspq_core.simulation.world import World
-    from graspq_core.objects import load_object
-    from graspq_nodes.conversions import candidate_to_msg
-    world = World.create(load_object(OBJECT, variant='light'), HAND)
-    try:
-        candidate = top_down_candidate(world, candidate_id='top-down-test')
-    finally:
-        world.close()
-    return ExecuteGrasp.Goal(candidate=candidate_to_msg(candidate), variant='light',
-                             min_tries=min_tries, max_tries=max_tries)
 
 
 def test_execute_feedback_tries_and_bag(suite):
@@ -342,7 +191,7 @@ def test_relabel_offline_leaves_the_input_bag_alone(suite, tmp_path):
 
 def test_predictor_reload_refuses_a_bad_model_and_keeps_the_old_one(suite, tmp_path):
     node = suite['node']
-    bad_dir = suite['tmp'] / 'bad_model'  # in a data folder of the suite
+    bad_dir = suite['data'] / 'bad_model'  # in a data folder of the suite
     bad_dir.mkdir()
     (bad_dir / 'card.json').write_text('{"format": "something else"}')
 

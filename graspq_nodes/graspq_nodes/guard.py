@@ -136,7 +136,9 @@ class GuardedNode(Node):
     def report(self, where, exc):
         """Log a failed callback: one line (warning for internal errors), traceback at debug."""
         message = one_line(exc)
-        if isinstance(exc, GraspqError):
+        if isinstance(exc, Cancelled):
+            self.get_logger().info(f'{where}: {message}')
+        elif isinstance(exc, GraspqError):
             self.get_logger().debug(f'{where}: {message}')
         else:
             self.get_logger().warning(f'{where}: {message}')

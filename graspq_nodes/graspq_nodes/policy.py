@@ -20,6 +20,11 @@ MAX_NAME = 256
 MESH_SUFFIXES = ('.obj', '.stl', '.ply')
 
 
+def _brief(name, limit=80):
+    text = repr(name)
+    return text if len(text) <= limit else text[:limit - 4] + "...'"
+
+
 def _inside(path, folder):
     try:
         return os.path.commonpath([path, folder]) == folder
@@ -67,8 +72,8 @@ class FilePolicy:
         return None
 
     def _where(self):
-        return 'a folder in this node\'s data_dirs' if self.data_dirs else \
-            'no data_dirs are configured on this node'
+        return "a folder in this node's data_dirs" if self.data_dirs else \
+            'the data_dirs of this node (none are configured)'
 
     def hand(self, name):
         """A built-in hand name, or the real path of a hand folder in the data folders."""
@@ -81,7 +86,7 @@ class FilePolicy:
         found = self._find(name, 'dir')
         if found and os.path.isfile(os.path.join(found, 'hand.yaml')):
             return found
-        raise UnknownNameError(f'unknown hand {name!r} (known: {", ".join(list_hands())}; '
+        raise UnknownNameError(f'unknown hand {_brief(name)} (known: {", ".join(list_hands())}; '
                                f'other hands: {self._where()})')
 
     def object(self, name):
@@ -95,8 +100,8 @@ class FilePolicy:
         found = self._find(name, 'file')
         if found and found.lower().endswith(MESH_SUFFIXES):
             return found
-        raise UnknownNameError(f'unknown object {name!r} (known: {", ".join(BUILTINS)}; '
-                               f'meshes: {self._where()})')
+        raise UnknownNameError(f'unknown object {_brief(name)}: neither a built-in object '
+                               f'(graspq objects list) nor a mesh file in {self._where()}')
 
     def model(self, path):
         """'' (the shipped model), or the real path of a model directory in the data folders."""
@@ -106,5 +111,5 @@ class FilePolicy:
         found = self._find(path, 'dir')
         if found:
             return found
-        raise UnknownNameError(f'model {path!r} refused: a model must be a directory in '
-                               f'{self._where()} (or \'\' for the shipped model)')
+        raise UnknownNameError(f'model {_brief(path)} refused: a model must be a directory in '
+                               f"{self._where()} (or '' for the shipped model)")

@@ -1,10 +1,20 @@
 """Loading objects and hands for a request under the node's file policy (shared by the stages)."""
 
+import contextlib
 import threading
 
 from graspq_core.errors import InputError
 from graspq_nodes import validation as check
 from graspq_nodes.spin import declare
+
+
+@contextlib.contextmanager
+def _as_named(real, name):
+    """Errors about a file in a data folder name it as the peer did, not by its real path."""
+    try:
+        yield
+    except InputError as exc:
+        raise InputError(str(exc).replace(real, name)) from None
 
 
 class Stage:
@@ -32,7 +42,8 @@ class Stage:
         if key not in BUILTINS:
             with self._lock:
                 if key not in self._meshes:
-                    obj = load_object(key, density=self.mesh_density)
+                    with _as_named(key, name):
+                        obj = load_object(key, density=self.mesh_density)
                     # under the name the peer used too: the pipeline never resolves it itself
                     self.pipeline.register_object(key, obj)
                     self.pipeline.register_object(name, obj)
@@ -43,7 +54,8 @@ class Stage:
         """(key for the pipeline, HandModel) of a requested hand."""
         from graspq_core.hands import list_hands
         key = self.policy.hand(name)
-        hand = self.pipeline.hand(key)
+        with _as_named(key, name):
+            hand = self.pipeline.hand(key)
         if key not in list_hands():
             # under the name the peer used (and the hand's own name, which its candidates
             # carry): the pipeline must never resolve such a name against its working directory

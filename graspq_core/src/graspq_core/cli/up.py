@@ -186,6 +186,9 @@ def _run(args):
         if missing:
             raise InputError(f'--data-dir {missing[0]} is not a folder')
         extra += ['-p', 'data_dirs:=[' + ','.join(f"'{d}'" for d in dirs) + ']']
+    suite = Suite(nodes, args.params, args.log_dir, extra, args.namespace, args.max_restarts)
+    for name in nodes:
+        suite.argv(name)  # every executable resolves before anything starts
     stopping = {'signal': None}
 
     def _stop(signum, frame):
@@ -193,7 +196,6 @@ def _run(args):
 
     for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
         signal.signal(s, _stop)
-    suite = Suite(nodes, args.params, args.log_dir, extra, args.namespace, args.max_restarts)
     suite.start_all()
     print(f'graspq up: started {", ".join(f"{n} (pid {p.pid})" for n, p in suite.procs.items())}'
           f' in {suite.namespace}; Ctrl-C stops', file=sys.stderr, flush=True)
