@@ -156,8 +156,12 @@ def suite(tmp_path_factory, test_model, ros_env):
     node = client.node
     info = {'node': node, 'tmp': tmp, 'data': tmp / 'data', 'bag_dir': bag_dir, 'proc': proc,
             'model': test_model, 'logs': tmp / 'logs'}
-    rank_client = node.create_client(RankGrasps, '/graspq/rank_grasps')
-    assert rank_client.wait_for_service(timeout_sec=90), proc.output()
+    from graspq_msgs.srv import EvaluateGrasps, GenerateCandidates, PredictGrasps
+    for srv, name in ((RankGrasps, 'rank_grasps'), (GenerateCandidates, 'generate_candidates'),
+                      (EvaluateGrasps, 'evaluate_grasps'), (PredictGrasps, 'predict_grasps')):
+        stage = node.create_client(srv, f'/graspq/{name}')
+        assert stage.wait_for_service(timeout_sec=90), proc.output()
+        node.destroy_client(stage)
     action = ActionClient(node, ExecuteGrasp, '/graspq/execute_grasp')
     assert action.wait_for_server(timeout_sec=90), proc.output()
     info['action'] = action

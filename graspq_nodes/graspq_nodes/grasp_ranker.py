@@ -33,6 +33,8 @@ from graspq_nodes.spin import declare, run
 
 #: Seconds between two looks at a stage's presence while waiting for its answer.
 PRESENCE_POLL = 0.2
+#: Seconds to wait for a stage that is not on the graph (yet) before the request fails.
+SERVICE_WAIT = 5.0
 
 
 class StageError(GraspqError):
@@ -104,11 +106,13 @@ class GraspRanker(GuardedNode):
     def _call(self, name, request, work):
         client = self._stage_clients[name]
         srv = self.resolve_service_name(client.srv_name)
-        end = min(time.monotonic() + self._timeout, work.deadline)
-        while not client.wait_for_service(timeout_sec=0.2):
+        asked = time.monotonic()
+        end = min(asked + self._timeout, work.deadline)
+        while not client.service_is_ready():
             work.check()
-            if time.monotonic() > min(end, work.started + 5.0):
+            if time.monotonic() > min(end, asked + SERVICE_WAIT):
                 raise StageError(f'{srv} is not available')
+            time.sleep(PRESENCE_POLL)
         done = threading.Event()
         future = client.call_async(request)
         future.add_done_callback(lambda _: done.set())

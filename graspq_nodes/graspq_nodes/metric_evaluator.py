@@ -60,7 +60,12 @@ class MetricEvaluator(GuardedNode):
         return c
 
     def _closures(self, object_key, candidates, friction, work):
-        """Closure results of candidates, BLOCK at a time, checking ``work`` between blocks."""
+        """Closure results of candidates, BLOCK at a time, checking ``work`` between blocks.
+
+        Each thread closes in armless worlds of its own (graspq_core.closure.closure_world), and
+        every closing starts from the world's saved resting state: the answer does not depend on
+        which thread serves the request or on what was closed before.
+        """
         results = []
         for start in range(0, len(candidates), BLOCK):
             work.check()
