@@ -74,14 +74,13 @@ class GraspRanker(GuardedNode):
             self.pipeline = self.stage.pipeline
             self.predictor, self.model_id = load_allowed(self.stage.policy, model)
         else:
-            self._stage_clients = {
-                'generate': self.create_client(GenerateCandidates,
-                                               services[names.GENERATE_CANDIDATES],
-                                               callback_group=group),
-                'evaluate': self.create_client(EvaluateGrasps, services[names.EVALUATE_GRASPS],
-                                               callback_group=group),
-                'predict': self.create_client(PredictGrasps, services[names.PREDICT_GRASPS],
-                                              callback_group=group)}
+            # a client per call, destroyed after it: a stage sees no client left when every
+            # caller has gone (Work.check), so work this ranker abandons stops there too
+            self._stages = {
+                'generate': (GenerateCandidates, services[names.GENERATE_CANDIDATES]),
+                'evaluate': (EvaluateGrasps, services[names.EVALUATE_GRASPS]),
+                'predict': (PredictGrasps, services[names.PREDICT_GRASPS])}
+            self._group = group
         self._markers = self.create_publisher(MarkerArray, names.MARKERS, qos.MARKERS)
         self.guarded_subscription(PoseStamped, names.OBJECT_POSE, self._on_pose, qos.POSE,
                                   callback_group=group)
@@ -104,7 +103,14 @@ class GraspRanker(GuardedNode):
 
     # --- the stages through their services ------------------------------------------------------
     def _call(self, name, request, work):
-        client = self._stage_clients[name]
+        srv_type, service = self._stages[name]
+        client = self.create_client(srv_type, service, callback_group=self._group)
+        try:
+            return self._call_with(client, request, work)
+        finally:
+            self.destroy_client(client)
+
+    def _call_with(self, client, request, work):
         srv = self.resolve_service_name(client.srv_name)
         asked = time.monotonic()
         end = min(asked + self._timeout, work.deadline)

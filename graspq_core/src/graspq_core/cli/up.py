@@ -56,29 +56,42 @@ def _die_with_parent(parent):
 
 
 def _split_overrides(extra_args):
-    """(per-node {node: [-p, NAME:=VALUE, ...]}, arguments for every node).
+    """(per-node {node: {NAME: VALUE}}, arguments for every node).
 
     ``-p NODE:NAME:=VALUE`` is how ROS names a node's parameter on a shared command line, but rcl
-    matches NODE against the fully qualified name, which a namespace changes; each such override
-    goes to its node's process only, as ``-p NAME:=VALUE``.
+    matches NODE against the fully qualified name (which a namespace changes), and a ``-p`` loses
+    against a ``/**/NODE`` key of the parameter file. So each such override, and each plain
+    ``-p NAME:=VALUE``, goes into a parameter file of the node's own, keyed by its fully
+    qualified name (the most specific match), passed after the suite's file. Values are YAML,
+    as rcl reads them.
     """
-    per_node, common = {}, []
+    import yaml
+    per_node, common = {}, {}
     args = list(extra_args)
+    rest_args = []
     i = 0
     while i < len(args):
         a = args[i]
         if a == '-p' and i + 1 < len(args):
-            value = args[i + 1]
-            head, sep, rest = value.partition(':')
-            if sep and head in NODES and not rest.startswith('='):
-                per_node.setdefault(head, []).extend(['-p', rest])
-            else:
-                common.extend(['-p', value])
+            head, sep, rest = args[i + 1].partition(':')
+            target, text = (head, rest) if sep and head in NODES and not rest.startswith('=') \
+                else (None, args[i + 1])
+            name, sep, value = text.partition(':=')
+            if not sep or not name:
+                raise InputError(f'-p {args[i + 1]}: expected [NODE:]NAME:=VALUE')
+            try:
+                parsed = yaml.safe_load(value) if value else ''
+            except yaml.YAMLError:
+                parsed = value
+            (per_node.setdefault(target, {}) if target else common)[name] = parsed
             i += 2
             continue
-        common.append(a)
+        rest_args.append(a)
         i += 1
-    return per_node, common
+    for node in NODES:
+        if common:
+            per_node[node] = {**common, **per_node.get(node, {})}
+    return per_node, rest_args
 
 
 class Suite:
@@ -93,15 +106,30 @@ class Suite:
         self.log_dir = log_dir
         self.namespace = check_namespace(namespace)
         self.per_node, self.common = _split_overrides(extra_args)
+        self._override_dir = None
         self.max_restarts = max_restarts
         self.restarts = {n: 0 for n in self.nodes}
         self.procs = {}
         self.log = log or (lambda text: print(f'graspq up: {text}', file=sys.stderr, flush=True))
 
+    def _overrides_file(self, name):
+        import tempfile
+
+        import yaml
+        if self._override_dir is None:
+            self._override_dir = tempfile.mkdtemp(prefix='graspq_up_')
+        path = os.path.join(self._override_dir, f'{name}.yaml')
+        fqn = f'{self.namespace.rstrip("/")}/{name}'
+        with open(path, 'w') as f:
+            yaml.safe_dump({fqn: {'ros__parameters': self.per_node[name]}}, f)
+        return path
+
     def argv(self, name):
+        extra = (['--params-file', self._overrides_file(name)] if self.per_node.get(name)
+                 else [])
         return [find_executable('graspq_nodes', name), '--ros-args',
-                '-r', f'__ns:={self.namespace}', '--params-file', self.params_file,
-                *self.common, *self.per_node.get(name, [])]
+                '-r', f'__ns:={self.namespace}', '--params-file', self.params_file, *extra,
+                *self.common]
 
     def start(self, name):
         out = None
@@ -135,17 +163,22 @@ class Suite:
             self.restarts[name] += 1
             self.log(f'{name} exited with {code}; restarting it '
                      f'({self.restarts[name]} of {self.max_restarts})')
-            self.start(name)
+            self.log(f'restarted {name} (pid {self.start(name).pid})')
         return True
 
     def stop(self, grace=10.0):
         """SIGINT every node, wait up to ``grace`` s, then SIGKILL the rest. Returns exit codes."""
-        return stop_suite(list(self.procs.items()), grace)
+        codes = stop_suite(list(self.procs.items()), grace)
+        if self._override_dir:
+            import shutil
+            shutil.rmtree(self._override_dir, ignore_errors=True)
+        return codes
 
 
 def start_suite(nodes=SUITE, params_file=None, log_dir=None, extra_args=(),
                 namespace=DEFAULT_NAMESPACE):
-    """Start the nodes (no restarts); returns a list of (name, Popen) for :func:`stop_suite`."""
+    """Start the nodes (no restarts); returns a list of (name, Popen) for :func:`stop_suite`
+    (the nodes' override files are left in a temporary folder)."""
     suite = Suite(nodes, params_file, log_dir, extra_args, namespace).start_all()
     return list(suite.procs.items())
 
