@@ -15,7 +15,9 @@ def _read_json(path):
     where = 'stdin' if path == '-' else path
     try:
         if path == '-':
-            raw = sys.stdin.buffer.read(MAX_INPUT_BYTES + 1)
+            stream = getattr(sys.stdin, 'buffer', None)
+            raw = (stream.read(MAX_INPUT_BYTES + 1) if stream is not None
+                   else sys.stdin.read(MAX_INPUT_BYTES + 1).encode('utf-8', 'surrogatepass'))
         else:
             with open(path, 'rb') as f:
                 raw = f.read(MAX_INPUT_BYTES + 1)
