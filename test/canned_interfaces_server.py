@@ -31,15 +31,15 @@ class CannedServer(Node):
     def __init__(self):
         super().__init__('canned_interfaces_server')
         group = ReentrantCallbackGroup()
-        self.create_service(GenerateCandidates, '/graspq/generate_candidates', self._generate,
+        self.create_service(GenerateCandidates, '/canned/generate_candidates', self._generate,
                             callback_group=group)
-        self.create_service(EvaluateGrasps, '/graspq/evaluate_grasps', self._evaluate,
+        self.create_service(EvaluateGrasps, '/canned/evaluate_grasps', self._evaluate,
                             callback_group=group)
-        self.create_service(PredictGrasps, '/graspq/predict_grasps', self._predict,
+        self.create_service(PredictGrasps, '/canned/predict_grasps', self._predict,
                             callback_group=group)
-        self.create_service(RankGrasps, '/graspq/rank_grasps', self._rank, callback_group=group)
+        self.create_service(RankGrasps, '/canned/rank_grasps', self._rank, callback_group=group)
         self._action = ActionServer(
-            self, ExecuteGrasp, '/graspq/execute_grasp', self._execute,
+            self, ExecuteGrasp, '/canned/execute_grasp', self._execute,
             goal_callback=lambda goal: GoalResponse.ACCEPT,
             cancel_callback=lambda handle: CancelResponse.ACCEPT, callback_group=group)
 

@@ -44,8 +44,11 @@ class Process:
     def __init__(self, argv, log_path, env=None):
         self.log_path = log_path
         self._log = open(log_path, 'wb')
+        from graspq_core.cli.up import _die_with_parent
+        # SIGTERM when the test process dies, however: no suite outlives a killed test run
         self.proc = subprocess.Popen(argv, stdout=self._log, stderr=subprocess.STDOUT, env=env,
-                                     start_new_session=True)
+                                     start_new_session=True,
+                                     preexec_fn=_die_with_parent(os.getpid()))
 
     def output(self):
         with open(self.log_path, 'rb') as f:
@@ -153,26 +156,32 @@ def suite(tmp_path_factory, test_model, ros_env):
             '-p', 'object_tracker:rate_hz:=20.0']
     proc = Process(argv, str(tmp / 'up.log'), env=dict(os.environ))
     client = Client('suite_test_client')
-    node = client.node
-    info = {'node': node, 'tmp': tmp, 'data': tmp / 'data', 'bag_dir': bag_dir, 'proc': proc,
-            'model': test_model, 'logs': tmp / 'logs'}
-    from graspq_msgs.srv import EvaluateGrasps, GenerateCandidates, PredictGrasps
-    for srv, name in ((RankGrasps, 'rank_grasps'), (GenerateCandidates, 'generate_candidates'),
-                      (EvaluateGrasps, 'evaluate_grasps'), (PredictGrasps, 'predict_grasps')):
-        stage = node.create_client(srv, f'/graspq/{name}')
-        assert stage.wait_for_service(timeout_sec=90), proc.output()
-        node.destroy_client(stage)
-    action = ActionClient(node, ExecuteGrasp, '/graspq/execute_grasp')
-    assert action.wait_for_server(timeout_sec=90), proc.output()
-    info['action'] = action
-    poses = []   # the ranker plans with the tracked pose: wait until the tracker publishes one
-    sub = node.create_subscription(PoseStamped, '/graspq/object_pose', poses.append, 10)
-    assert wait_for(lambda: poses, 30), proc.output()
-    node.destroy_subscription(sub)
-    time.sleep(0.2)   # the ranker's subscription gets it too
-    yield info
-    client.close()
-    assert proc.stop(30) == 0, proc.output()
+    try:
+        node = client.node
+        info = {'node': node, 'tmp': tmp, 'data': tmp / 'data', 'bag_dir': bag_dir,
+                'proc': proc, 'model': test_model, 'logs': tmp / 'logs'}
+        from graspq_msgs.srv import EvaluateGrasps, GenerateCandidates, PredictGrasps
+        for srv, name in ((RankGrasps, 'rank_grasps'),
+                          (GenerateCandidates, 'generate_candidates'),
+                          (EvaluateGrasps, 'evaluate_grasps'), (PredictGrasps, 'predict_grasps')):
+            stage = node.create_client(srv, f'/graspq/{name}')
+            assert stage.wait_for_service(timeout_sec=90), proc.output()
+            node.destroy_client(stage)
+        action = ActionClient(node, ExecuteGrasp, '/graspq/execute_grasp')
+        assert action.wait_for_server(timeout_sec=90), proc.output()
+        info['action'] = action
+        poses = []   # the ranker plans with the tracked pose: wait until the tracker publishes one
+        sub = node.create_subscription(PoseStamped, '/graspq/object_pose', poses.append, 10)
+        assert wait_for(lambda: poses, 30), proc.output()
+        node.destroy_subscription(sub)
+        time.sleep(0.2)   # the ranker's subscription gets it too
+        yield info
+    finally:
+        try:
+            client.close()
+        finally:
+            code = proc.stop(30)
+    assert code == 0, proc.output()
     log = proc.output()
     assert 'exited with' not in log, log
 

@@ -57,14 +57,18 @@ def other(suite, tmp_path_factory):
                     '-p', 'candidate_generator:max_candidates:=7',
                     '-p', 'grasp_ranker:stage_timeout:=8.0'], str(tmp / 'up.log'))
     client = Client('faults_client')
-    from graspq_msgs.srv import RankGrasps
-    ranker = client.node.create_client(RankGrasps, f'{NS}/rank_grasps')
-    assert ranker.wait_for_service(timeout_sec=90), proc.output()
-    # the first closures of a cold suite load meshes and hands: warm it before timing anything
-    assert wait_for(lambda: _rank(client.node).success, 90, period=1.0), proc.output()
-    yield {'proc': proc, 'node': client.node, 'logs': tmp / 'logs', 'tmp': tmp}
-    client.close()
-    proc.stop(30)
+    try:
+        from graspq_msgs.srv import RankGrasps
+        ranker = client.node.create_client(RankGrasps, f'{NS}/rank_grasps')
+        assert ranker.wait_for_service(timeout_sec=90), proc.output()
+        # the first closures of a cold suite load meshes and hands: warm it before timing
+        assert wait_for(lambda: _rank(client.node).success, 90, period=1.0), proc.output()
+        yield {'proc': proc, 'node': client.node, 'logs': tmp / 'logs', 'tmp': tmp}
+    finally:
+        try:
+            client.close()
+        finally:
+            proc.stop(30)
 
 
 def _rank(node, **kw):

@@ -1,4 +1,7 @@
-"""Every graspq service and the action round-trip over real rclpy between two processes."""
+"""Every graspq service and the action round-trip over real rclpy between two processes.
+
+The canned server answers under /canned, beside the session's suite in /graspq.
+"""
 
 import math
 import os
@@ -46,35 +49,35 @@ def _call(node, srv_type, name, request, timeout=20.0):
 
 
 def test_services_round_trip(client_node):
-    gen = _call(client_node, GenerateCandidates, '/graspq/generate_candidates',
+    gen = _call(client_node, GenerateCandidates, '/canned/generate_candidates',
                 GenerateCandidates.Request(object_id='bottle', hand='barrett', max_candidates=4))
     assert gen.success and gen.n_generated == 4
     assert [c.id for c in gen.candidates.candidates] == ['c0', 'c1', 'c2', 'c3']
     assert gen.candidates.candidates[2].hand_pose.header.frame_id == 'object'
 
-    ev = _call(client_node, EvaluateGrasps, '/graspq/evaluate_grasps',
+    ev = _call(client_node, EvaluateGrasps, '/canned/evaluate_grasps',
                EvaluateGrasps.Request(object_id='bottle', candidates=gen.candidates.candidates))
     assert ev.success and len(ev.evaluations) == 4
     assert ev.evaluations[0].closure_status == GraspEvaluation.CLOSURE_OK
     assert ev.evaluations[0].metrics.force_closure
     assert math.isnan(ev.evaluations[0].metrics.qb2)  # NaN survives the wire
 
-    pr = _call(client_node, PredictGrasps, '/graspq/predict_grasps',
+    pr = _call(client_node, PredictGrasps, '/canned/predict_grasps',
                PredictGrasps.Request(evaluations=ev.evaluations))
     assert pr.success and [p.candidate_id for p in pr.predictions] == ['c0', 'c1', 'c2', 'c3']
     assert pr.predictions[0].grasp_class.value == GraspClass.ROBUST
 
-    rank = _call(client_node, RankGrasps, '/graspq/rank_grasps',
+    rank = _call(client_node, RankGrasps, '/canned/rank_grasps',
                  RankGrasps.Request(object_id='bottle', hand='sdh', max_grasps=2))
     assert rank.success and [g.rank for g in rank.grasps] == [1, 2]
     assert rank.grasps[0].evaluation.candidate.hand == 'sdh'
-    bad = _call(client_node, RankGrasps, '/graspq/rank_grasps',
+    bad = _call(client_node, RankGrasps, '/canned/rank_grasps',
                 RankGrasps.Request(object_id='bottle', hand='sdh', max_grasps=0))
     assert not bad.success and 'max_grasps' in bad.message
 
 
 def _action_client(node):
-    client = ActionClient(node, ExecuteGrasp, '/graspq/execute_grasp')
+    client = ActionClient(node, ExecuteGrasp, '/canned/execute_grasp')
     assert client.wait_for_server(timeout_sec=20.0)
     return client
 

@@ -76,13 +76,13 @@ def test_installed_node_runs_through_graspq_run(spawn, ros_env):
     assert path.endswith(os.path.join('install', 'graspq_nodes', 'lib', 'graspq_nodes',
                                       'object_tracker'))
     proc = spawn([graspq_exe(), 'run', 'graspq_nodes', 'object_tracker', '--ros-args',
-                  '-r', '__ns:=/graspq', '-p', 'rate_hz:=20.0', '-p', 'frame_id:=base_link',
+                  '-r', '__ns:=/run_test', '-p', 'rate_hz:=20.0', '-p', 'frame_id:=base_link',
                   '-p', "ground_truth_topic:=''"], 'tracker')
     rclpy.init()
     try:
         node = rclpy.create_node('tracker_probe')
         received = []
-        node.create_subscription(PoseStamped, '/graspq/object_pose', received.append, POSE)
+        node.create_subscription(PoseStamped, '/run_test/object_pose', received.append, POSE)
 
         def spin_until_three():
             rclpy.spin_once(node, timeout_sec=0.1)

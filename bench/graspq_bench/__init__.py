@@ -3,7 +3,8 @@
 ``graspq bench NAME`` runs one (``--json`` for machine-readable figures), ``make bench`` runs all
 of them and writes ``bench/results.md``. Each module has ``run(args) -> exit status`` and may have
 ``add_arguments(parser)`` for options of its own; :data:`BENCHES` lists them in ``make bench``
-order. The package is installed (editable) by ``tools/setup.sh`` next to graspq_core.
+order (but for those in :data:`MANUAL`). The package is installed (editable) by
+``tools/setup.sh`` next to graspq_core.
 """
 
 #: name -> module of this package
@@ -22,4 +23,7 @@ BENCHES = {
     'fidelity': 'fidelity',
     'engine': 'engine',
     'ranking': 'ranking',
+    'soak': 'soak',
 }
+#: Benchmarks ``make bench`` leaves out (they run for long); run them by name.
+MANUAL = ('soak',)

@@ -12,7 +12,7 @@ import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from graspq_bench import BENCHES
+from graspq_bench import BENCHES, MANUAL
 
 
 def run(argv, timeout=1800):
@@ -28,7 +28,7 @@ def run(argv, timeout=1800):
 
 
 def main():
-    names = sys.argv[1:] or list(BENCHES)
+    names = sys.argv[1:] or [n for n in BENCHES if n not in MANUAL]
     graspq = os.path.join(os.path.dirname(sys.executable), 'graspq')
     previous = os.path.join(ROOT, 'bench', 'results.json')
     results = {}
