@@ -4,8 +4,8 @@ Starts the six nodes (`graspq up`'s Suite, in namespace ``--namespace``), warms 
 sends ``--ranks`` RankGrasps requests (cycling over objects, hands and seeds) and ExecuteGrasp
 goals of five tries each until ``--tries`` tries are done. The resident memory (VmRSS) of every
 node is read when the suite is ready, after the warm-up (the reference: first requests load meshes,
-hands and models once) and at the end; the figure is the growth from warm-up to end (target:
-<= 5 %). Not part of ``make bench`` (it runs for about half an hour): run it by name.
+hands and models once, and each executor thread of each node meets each of them), after the
+RankGrasps and at the end; the figure is the growth from warm-up to end (target: <= 5 %). Not part of ``make bench`` (it runs for about half an hour): run it by name.
 Needs ROS (``source env.sh``).
 """
 
@@ -25,6 +25,9 @@ def add_arguments(p):
     p.add_argument('--ranks', type=int, default=1000, help='RankGrasps requests (default 1000)')
     p.add_argument('--tries', type=int, default=1000, help='executed tries (default 1000)')
     p.add_argument('--candidates', type=int, default=20, help='candidates per RankGrasps')
+    p.add_argument('--warmup', type=int, default=100,
+                   help='RankGrasps (and a tenth as many goals) before the reference RSS: each '
+                        'executor thread of each node meets every object and hand once')
     p.add_argument('--namespace', default='/soak')
     p.add_argument('--out', default=None, help='also write the figures as JSON here')
 
@@ -93,9 +96,10 @@ def run(args):
             result = _wait(handle.get_result_async(), 600).result
             return result
 
-        for req in requests[:8]:  # warm-up: every object / hand pair once, one goal
-            assert rank(req)[0].success
-        assert execute().success
+        for i in range(args.warmup):  # warm-up: every object / hand pair in every thread
+            assert rank(requests[i % len(requests)])[0].success
+        for _ in range(max(1, args.warmup // 10)):
+            assert execute().success
         memory['warm'] = {n: rss_kib(p) for n, p in pids.items()}
         latency = []
         t0 = time.perf_counter()
@@ -105,6 +109,7 @@ def run(args):
             figures['rank_failures'] += not answer.success
             latency.append(dt)
         figures['rank_wall_s'] = round(time.perf_counter() - t0, 1)
+        memory['after_ranks'] = {n: rss_kib(p) for n, p in pids.items()}
         t0 = time.perf_counter()
         while figures['tries'] < args.tries:
             result = execute()
@@ -138,10 +143,12 @@ def run(args):
               f"{figures['rank_p50_s']} s, {figures['rank_wall_s']} s), {figures['tries']} tries "
               f"in {figures['goals']} goals ({figures['goal_failures']} failed, "
               f"{figures['try_wall_s']} s); restarts {figures['restarts']}")
-        print(f'{"node":<22}{"ready MiB":>10}{"warm MiB":>10}{"end MiB":>10}{"growth":>9}')
+        print(f'{"node":<22}{"ready MiB":>10}{"warm MiB":>10}{"ranks MiB":>10}{"end MiB":>10}'
+              f'{"growth":>9}')
         for n in pids:
             print(f'{n:<22}{memory["ready"][n] / 1024:>10.1f}{memory["warm"][n] / 1024:>10.1f}'
-                  f'{memory["end"][n] / 1024:>10.1f}{figures["growth_pct"][n]:>8.2f}%')
+                  f'{memory["after_ranks"][n] / 1024:>10.1f}{memory["end"][n] / 1024:>10.1f}'
+                  f'{figures["growth_pct"][n]:>8.2f}%')
     ok = (figures['rank_failures'] == 0 and figures['goal_failures'] == 0 and figures['alive']
           and all(g <= 5.0 for g in figures['growth_pct'].values()))
     return 0 if ok else 1
