@@ -41,7 +41,12 @@ class LockedRays:
     def __init__(self, inner):
         self._inner = inner
 
+    def __reduce__(self):  # meshes travel to worker processes: the proxy goes with them
+        return (LockedRays, (self._inner,))
+
     def __getattr__(self, name):
+        if name == '_inner' or name.startswith('__'):
+            raise AttributeError(name)
         attr = getattr(self._inner, name)
         if not callable(attr):
             return attr
