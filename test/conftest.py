@@ -122,6 +122,52 @@ class Client:
         self.context.try_shutdown()
 
 
+class ActionCaller:
+    """An action client spun only by the thread that calls it.
+
+    rclpy's ActionClient (Jazzy) loses a goal response that arrives before send_goal_async has
+    registered the goal, which happens when an executor spins it in another thread
+    (ros2/rclpy#1123: "Ignoring unexpected goal response", a future that never completes); here
+    sending and spinning happen in one thread.
+    """
+
+    def __init__(self, action_type, name):
+        import rclpy
+        from rclpy.action import ActionClient
+        from rclpy.executors import SingleThreadedExecutor
+        self.context = rclpy.Context()
+        self.context.init()
+        self.node = rclpy.create_node('action_caller', context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.client = ActionClient(self.node, action_type, name)
+
+    def until(self, predicate, timeout):
+        """Spin until ``predicate()`` is true (True) or ``timeout`` s pass (False)."""
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            if predicate():
+                return True
+            self.executor.spin_once(timeout_sec=0.05)
+        return bool(predicate())
+
+    def wait_for_server(self, timeout):
+        return self.until(self.client.server_is_ready, timeout)
+
+    def send(self, goal, feedback=None, timeout=30):
+        """The goal handle (accepted or not) of a goal, or None when no answer came."""
+        future = self.client.send_goal_async(
+            goal, feedback_callback=(lambda f: feedback.append(f.feedback))
+            if feedback is not None else None)
+        return future.result() if self.until(future.done, timeout) else None
+
+    def close(self):
+        self.client.destroy()
+        self.executor.shutdown()
+        self.node.destroy_node()
+        self.context.try_shutdown()
+
+
 @pytest.fixture(scope='session')
 def test_model(tmp_path_factory):
     """A small, quickly trained model (synthetic campaign) so the suite does not depend on the
@@ -144,7 +190,6 @@ def suite(tmp_path_factory, test_model, ros_env):
     from geometry_msgs.msg import PoseStamped
     from graspq_msgs.action import ExecuteGrasp
     from graspq_msgs.srv import RankGrasps
-    from rclpy.action import ActionClient
     tmp = tmp_path_factory.mktemp('suite')
     (tmp / 'data').mkdir()
     bag_dir = str(tmp / 'bags')
@@ -156,10 +201,11 @@ def suite(tmp_path_factory, test_model, ros_env):
             '-p', 'object_tracker:rate_hz:=20.0']
     proc = Process(argv, str(tmp / 'up.log'), env=dict(os.environ))
     client = Client('suite_test_client')
+    info = {}
     try:
         node = client.node
-        info = {'node': node, 'tmp': tmp, 'data': tmp / 'data', 'bag_dir': bag_dir,
-                'proc': proc, 'model': test_model, 'logs': tmp / 'logs'}
+        info.update({'node': node, 'tmp': tmp, 'data': tmp / 'data', 'bag_dir': bag_dir,
+                     'proc': proc, 'model': test_model, 'logs': tmp / 'logs'})
         from graspq_msgs.srv import EvaluateGrasps, GenerateCandidates, PredictGrasps
         for srv, name in ((RankGrasps, 'rank_grasps'),
                           (GenerateCandidates, 'generate_candidates'),
@@ -167,9 +213,9 @@ def suite(tmp_path_factory, test_model, ros_env):
             stage = node.create_client(srv, f'/graspq/{name}')
             assert stage.wait_for_service(timeout_sec=90), proc.output()
             node.destroy_client(stage)
-        action = ActionClient(node, ExecuteGrasp, '/graspq/execute_grasp')
-        assert action.wait_for_server(timeout_sec=90), proc.output()
+        action = ActionCaller(ExecuteGrasp, '/graspq/execute_grasp')
         info['action'] = action
+        assert action.wait_for_server(90), proc.output()
         poses = []   # the ranker plans with the tracked pose: wait until the tracker publishes one
         sub = node.create_subscription(PoseStamped, '/graspq/object_pose', poses.append, 10)
         assert wait_for(lambda: poses, 30), proc.output()
@@ -179,6 +225,8 @@ def suite(tmp_path_factory, test_model, ros_env):
     finally:
         try:
             client.close()
+            if 'action' in info:
+                info['action'].close()
         finally:
             code = proc.stop(30)
     assert code == 0, proc.output()
@@ -222,18 +270,15 @@ def world_pose(x=0.6, y=0.0, z=0.0, frame='world'):
 
 def execute(suite, goal, feedback=None, cancel_when=None, timeout=600):
     """Send a goal to the suite's executor; returns the result (status in suite['last_status'])."""
-    handle_future = suite['action'].send_goal_async(
-        goal, feedback_callback=(lambda f: feedback.append(f.feedback)) if feedback is not None
-        else None)
-    assert wait_for(handle_future.done, 30)
-    handle = handle_future.result()
-    assert handle.accepted
+    action = suite['action']
+    handle = action.send(goal, feedback, 30)
+    assert handle is not None and handle.accepted
     if cancel_when is not None:
-        assert wait_for(cancel_when, 120), 'cancel condition never met'
+        assert action.until(cancel_when, 120), 'cancel condition never met'
         cancel = handle.cancel_goal_async()
-        assert wait_for(cancel.done, 30)
+        assert action.until(cancel.done, 30)
     result_future = handle.get_result_async()
-    assert wait_for(result_future.done, timeout)
+    assert action.until(result_future.done, timeout)
     suite['last_status'] = result_future.result().status
     return result_future.result().result
 

@@ -216,25 +216,23 @@ def test_no_node_outlives_graspq_up(ros_env, tmp_path, how):
 def test_sigint_during_a_goal_aborts_it_with_its_tries_and_stops_every_node(tmp_path):
     from conftest import top_down_goal
     from graspq_msgs.action import ExecuteGrasp
-    from rclpy.action import ActionClient
+    from conftest import ActionCaller
     ns = '/stops'
     up = Process([graspq_exe(), 'up', '--namespace', ns, '--nodes',
                   'object_tracker,grasp_executor', '-p', 'grasp_executor:object_id:=box',
                   '-p', f'grasp_executor:bag_dir:={tmp_path / "bags"}',
                   '-p', 'object_tracker:rate_hz:=20.0'], str(tmp_path / 'up.log'))
-    client = Client('stops_client')
+    action = ActionCaller(ExecuteGrasp, f'{ns}/execute_grasp')
     try:
-        action = ActionClient(client.node, ExecuteGrasp, f'{ns}/execute_grasp')
-        assert action.wait_for_server(timeout_sec=90), up.output()
+        assert action.wait_for_server(90), up.output()
         feedback = []
-        sent = action.send_goal_async(top_down_goal(5, 5),
-                                      feedback_callback=lambda f: feedback.append(f.feedback))
-        assert wait_for(sent.done, 30) and sent.result().accepted
-        result_future = sent.result().get_result_async()
-        assert wait_for(lambda: any(f.try_index >= 1 for f in feedback), 120), up.output()
+        handle = action.send(top_down_goal(5, 5), feedback)
+        assert handle is not None and handle.accepted
+        result_future = handle.get_result_async()
+        assert action.until(lambda: any(f.try_index >= 1 for f in feedback), 120), up.output()
         os.killpg(up.proc.pid, signal.SIGINT)
         stopped = time.monotonic()
-        assert wait_for(result_future.done, 15), 'the client never got a result'
+        assert action.until(result_future.done, 15), 'the client never got a result'
         result = result_future.result()
         assert result.status == 6  # ABORTED
         assert 'shutting down' in result.result.message and 1 <= len(result.result.tries) < 5
@@ -242,5 +240,5 @@ def test_sigint_during_a_goal_aborts_it_with_its_tries_and_stops_every_node(tmp_
         assert time.monotonic() - stopped < 20
         assert 'stopped object_tracker=0, grasp_executor=0' in up.output(), up.output()
     finally:
-        client.close()
+        action.close()
         up.stop()

@@ -14,7 +14,6 @@ import os
 import shutil
 import statistics
 import tempfile
-import threading
 import time
 
 OBJECTS = ('box', 'bottle')
@@ -41,18 +40,23 @@ def rss_kib(pid):
     return 0
 
 
-def _wait(future, timeout):
-    done = threading.Event()
-    future.add_done_callback(lambda _: done.set())
-    if not done.wait(timeout):
-        raise TimeoutError('no answer')
+class NoAnswer(RuntimeError):
+    """A request or goal the suite did not answer in time."""
+
+
+def _wait(executor, future, timeout):
+    # spun by this thread only: rclpy's ActionClient loses goal responses that arrive while
+    # another thread spins it (ros2/rclpy#1123)
+    executor.spin_until_future_complete(future, timeout_sec=timeout)
+    if not future.done():
+        raise NoAnswer(f'no answer in {timeout} s')
     return future.result()
 
 
 def run(args):
     import rclpy
     from rclpy.action import ActionClient
-    from rclpy.executors import MultiThreadedExecutor
+    from rclpy.executors import SingleThreadedExecutor
 
     from graspq_core.cli.up import Suite
     from graspq_msgs.action import ExecuteGrasp
@@ -71,14 +75,17 @@ def run(args):
     context = rclpy.Context()
     context.init()
     node = rclpy.create_node('soak_client', context=context)
-    executor = MultiThreadedExecutor(context=context)
+    executor = SingleThreadedExecutor(context=context)
     executor.add_node(node)
-    threading.Thread(target=executor.spin, daemon=True).start()
     figures = {'ranks': 0, 'rank_failures': 0, 'tries': 0, 'goals': 0, 'goal_failures': 0}
     try:
         ranker = node.create_client(RankGrasps, f'{ns}/rank_grasps')
         action = ActionClient(node, ExecuteGrasp, f'{ns}/execute_grasp')
-        assert ranker.wait_for_service(timeout_sec=120) and action.wait_for_server(120)
+        end = time.monotonic() + 120
+        while not (ranker.service_is_ready() and action.server_is_ready()):
+            if time.monotonic() > end:
+                raise NoAnswer('the suite did not come up in 120 s')
+            executor.spin_once(timeout_sec=0.1)
         time.sleep(5.0)
         memory = {'ready': {n: rss_kib(p) for n, p in pids.items()}}
         requests = [RankGrasps.Request(object_id=o, hand=h, max_grasps=5,
@@ -88,12 +95,12 @@ def run(args):
 
         def rank(req):
             t = time.perf_counter()
-            answer = _wait(ranker.call_async(req), 600)
+            answer = _wait(executor, ranker.call_async(req), 600)
             return answer, time.perf_counter() - t
 
         def execute():
-            handle = _wait(action.send_goal_async(goal), 60)
-            result = _wait(handle.get_result_async(), 600).result
+            handle = _wait(executor, action.send_goal_async(goal), 60)
+            result = _wait(executor, handle.get_result_async(), 600).result
             return result
 
         for i in range(args.warmup):  # warm-up: every object / hand pair in every thread
