@@ -27,8 +27,10 @@ def _rank_requests():
     out = []
     for i in range(CALLS):
         out.append(RankGrasps.Request(
-            object_id=('box', 'bottle')[i % 2], hand=('barrett', 'sdh')[(i // 2) % 2],
-            max_grasps=4, max_candidates=10, seed=100 + i,
+            # upright objects: with the object resting on the table most box and mug candidates
+            # reach below it or close on nothing
+            object_id='cylinder' if i % 4 == 2 else 'bottle', hand=('barrett', 'sdh')[(i // 2) % 2],
+            max_grasps=4, max_candidates=16, seed=100 + i,
             object_pose=world_pose(0.55 + 0.01 * (i % 5), -0.05 + 0.02 * (i % 3))))
     return out
 
@@ -126,9 +128,10 @@ def test_each_stage_answers_concurrent_callers_as_it_answers_one(suite):
                       gen[0])) == gen_ref[0]
 
     candidates = call(node, GenerateCandidates, '/graspq/generate_candidates',
-                      GenerateCandidates.Request(object_id='box', hand='sdh', max_candidates=24,
+                      GenerateCandidates.Request(object_id='bottle', hand='sdh', max_candidates=24,
                                                  seed=7, quiet=True)).candidates.candidates
-    ev = [EvaluateGrasps.Request(object_id='box', candidates=candidates[k::3]) for k in range(3)]
+    ev = [EvaluateGrasps.Request(object_id='bottle', candidates=candidates[k::3])
+          for k in range(3)]
     ev_answers = [call(node, EvaluateGrasps, '/graspq/evaluate_grasps', r) for r in ev]
     ev_ref = [canon(a) for a in ev_answers]
     results = _concurrently(EvaluateGrasps, '/graspq/evaluate_grasps', ev, 1)

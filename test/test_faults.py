@@ -121,8 +121,8 @@ CALLER = textwrap.dedent('''
     ev.wait_for_service(timeout_sec=30)
     ev.call_async(EvaluateGrasps.Request(object_id='bottle',
                                          candidates=f.result().candidates.candidates))
-    print('asked', flush=True)
     rclpy.spin_once(node, timeout_sec=0.5)
+    print('asked', flush=True)   # after the spin: the stop's SIGINT lands in the sleep
     time.sleep(600)
 ''')
 
@@ -134,7 +134,7 @@ def test_an_abandoned_request_stops_working(other, tmp_path):
     caller = Process([sys.executable, str(script), NS], str(tmp_path / 'caller.log'))
     try:
         assert wait_for(lambda: 'asked' in caller.output(), 60), caller.output()
-        time.sleep(2.0)  # 1500 closures would take about a minute
+        time.sleep(2.0)  # 1500 closures take 10 - 20 s here
     finally:
         caller.stop()  # the caller goes away
     left = time.monotonic()

@@ -146,8 +146,8 @@
    expect: standoff}
 - {id: evaluate/surface-nan, service: evaluate_grasps,
    set: {candidates.0.surface_normal.x: .nan}, expect: surface_normal must be finite}
-- {id: evaluate/other-object, service: evaluate_grasps, set: {candidates.0.object_id: bottle},
-   expect: "is for bottle, not box"}
+- {id: evaluate/other-object, service: evaluate_grasps, set: {candidates.0.object_id: box},
+   expect: "is for box, not bottle"}
 - {id: evaluate/object-unknown, service: evaluate_grasps, set: {object_id: no_such_object},
    expect: unknown object}
 - {id: evaluate/friction-negative, service: evaluate_grasps, set: {friction: -1.0},

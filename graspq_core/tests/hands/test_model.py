@@ -104,3 +104,30 @@ def test_a_new_hand_is_one_folder(tmp_path):
     shutil.copytree(HANDS_DIR / 'parallel_jaw', folder)
     hand = load_hand(str(folder))
     assert hand.joint_names == ('left_finger_joint', 'right_finger_joint')
+
+
+def test_self_collision_exclude_is_checked(tmp_path):
+    import shutil
+
+    from graspq_core.hands import HANDS_DIR
+    barrett = load_hand('barrett')
+    assert ['f3_med', 'f1_med'] in barrett.description['self_collision_exclude']
+    text = (HANDS_DIR / 'barrett' / 'hand.yaml').read_text()
+    for i, (pairs, message) in enumerate([
+            ('f3_med', 'must be a list of \\[link, link\\] name pairs'),
+            ('[[f3_med, f1_med, f2_med]]', 'must be a list of \\[link, link\\] name pairs'),
+            ('[[f3_med, 3]]', 'must be a list of \\[link, link\\] name pairs'),
+            ('[[f3_med, no_such_link]]', "unknown links \\['no_such_link'\\]")]):
+        folder = tmp_path / f'hand{i}'
+        shutil.copytree(HANDS_DIR / 'barrett', folder)
+        start = text.index('self_collision_exclude:')
+        end = text.index('mimic:')
+        (folder / 'hand.yaml').write_text(text[:start] + f'self_collision_exclude: {pairs}\n'
+                                          + text[end:])
+        with pytest.raises(InputError, match=message):
+            load_hand(str(folder))
+    folder = tmp_path / 'empty'
+    shutil.copytree(HANDS_DIR / 'barrett', folder)
+    start, end = text.index('self_collision_exclude:'), text.index('mimic:')
+    (folder / 'hand.yaml').write_text(text[:start] + 'self_collision_exclude: []\n' + text[end:])
+    assert load_hand(str(folder)).description['self_collision_exclude'] == []

@@ -323,6 +323,12 @@ def read_hand(folder):
     unknown = {k for k, (leader, _) in hand.mimic.items() if k not in known or leader not in known}
     if unknown:
         raise InputError(f'{yaml_path}: mimic names unknown joints {sorted(unknown)}')
+    links = {root_link} | {j.child for j in joints}
+    unknown = {n for pair in description.get('self_collision_exclude') or [] for n in pair
+               if n not in links}
+    if unknown:
+        raise InputError(f'{yaml_path}: self_collision_exclude names unknown links '
+                         f'{sorted(unknown)}')
     try:
         hand.closing_joints  # builds the closing rule's motors: every name and parameter known
     except (KeyError, TypeError, ValueError, AttributeError) as exc:
@@ -390,3 +396,8 @@ def _check_description(d, where):
             fail(f'finger {k!r} must have a list of link names')
     if isinstance(d.get('closing'), dict) and not isinstance(d['closing'].get('rule'), str):
         fail('closing.rule must be a string')
+    pairs = d.get('self_collision_exclude')
+    if pairs is not None and not (isinstance(pairs, list) and all(
+            isinstance(p, list) and len(p) == 2 and all(isinstance(n, str) for n in p)
+            for p in pairs)):
+        fail('self_collision_exclude must be a list of [link, link] name pairs')
