@@ -97,6 +97,8 @@ def test_action_feedback_and_result(client_node):
     assert result.success and result.cluster_label.value == GraspClass.ROBUST
     assert [t.try_id for t in result.tries] == ['c7-t0', 'c7-t1']
     assert all(t.score.value == GraspOutcome.SUCCESS for t in result.tries)
+    # feedback and result travel on their own topics: the last feedback may come after the result
+    wait_for(lambda: len(feedback) >= 20, 10)
     steps = [(f.try_index, f.step.value) for f in feedback]
     assert steps == [(t, s) for t in range(2) for s in range(1, 11)]
 

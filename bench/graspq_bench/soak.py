@@ -16,7 +16,7 @@ import statistics
 import tempfile
 import time
 
-OBJECTS = ('box', 'bottle')
+OBJECTS = ('bottle', 'cylinder')   # upright: most candidates close (main's closing model)
 HANDS = ('barrett', 'sdh')
 
 
@@ -66,7 +66,7 @@ def run(args):
     bags = tempfile.mkdtemp(prefix='graspq_soak_bags_')
     ns = args.namespace
     suite = Suite(log_dir=os.path.join(root, 'log', 'soak'), namespace=ns, max_restarts=0,
-                  extra_args=['-p', 'grasp_executor:object_id:=box',
+                  extra_args=['-p', 'grasp_executor:object_id:=bottle',
                               '-p', 'grasp_executor:hand:=barrett',
                               '-p', f'grasp_executor:bag_dir:={bags}',
                               '-p', 'object_tracker:rate_hz:=20.0'])
@@ -86,6 +86,16 @@ def run(args):
             if time.monotonic() > end:
                 raise NoAnswer('the suite did not come up in 120 s')
             executor.spin_once(timeout_sec=0.1)
+        # the ranker plans with the tracked pose, which the tracker publishes only once the
+        # executor's simulation has given it the ground truth
+        from geometry_msgs.msg import PoseStamped
+        poses = []
+        sub = node.create_subscription(PoseStamped, f'{ns}/object_pose', poses.append, 10)
+        while not poses:
+            if time.monotonic() > end:
+                raise NoAnswer('no tracked object pose in 120 s')
+            executor.spin_once(timeout_sec=0.1)
+        node.destroy_subscription(sub)
         time.sleep(5.0)
         memory = {'ready': {n: rss_kib(p) for n, p in pids.items()}}
         requests = [RankGrasps.Request(object_id=o, hand=h, max_grasps=5,
@@ -163,11 +173,11 @@ def run(args):
 
 def _top_down_goal():
     from graspq_core.execution.handmade import top_down_candidate
-    from graspq_core.execution.world import World
+    from graspq_core.simulation.world import World
     from graspq_core.objects import load_object
     from graspq_msgs.action import ExecuteGrasp
     from graspq_nodes.conversions import candidate_to_msg
-    world = World.create(load_object('box', variant='light'), 'barrett')
+    world = World.create(load_object('bottle', variant='light'), 'barrett')
     try:
         candidate = top_down_candidate(world, candidate_id='soak-top-down')
     finally:

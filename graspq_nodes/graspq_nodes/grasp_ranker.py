@@ -35,6 +35,10 @@ from graspq_nodes.spin import declare, run
 PRESENCE_POLL = 0.2
 #: Seconds to wait for a stage that is not on the graph (yet) before the request fails.
 SERVICE_WAIT = 5.0
+#: Seconds a new stage client waits after it first sees the service, before its first call.
+CLIENT_SETTLE = 0.5
+#: Seconds without calls after which the ranker destroys its client of a stage.
+CLIENT_IDLE = 2.0
 
 
 class StageError(GraspqError):
@@ -74,8 +78,11 @@ class GraspRanker(GuardedNode):
             self.pipeline = self.stage.pipeline
             self.predictor, self.model_id = load_allowed(self.stage.policy, model)
         else:
-            # a client per call, destroyed after it: a stage sees no client left when every
-            # caller has gone (Work.check), so work this ranker abandons stops there too
+            # one client per stage, shared by the calls (see _call for why not one per call);
+            # a call that is abandoned retires it, so the stage sees no client left once no
+            # other call uses it (Work.check) and work this ranker abandons stops there too
+            self._stage_pool, self._pool_lock = {}, threading.Lock()
+            self.guarded_timer(CLIENT_IDLE / 4, self._drop_idle_clients, callback_group=group)
             self._stages = {
                 'generate': (GenerateCandidates, services[names.GENERATE_CANDIDATES]),
                 'evaluate': (EvaluateGrasps, services[names.EVALUATE_GRASPS]),
@@ -103,22 +110,62 @@ class GraspRanker(GuardedNode):
 
     # --- the stages through their services ------------------------------------------------------
     def _call(self, name, request, work):
-        srv_type, service = self._stages[name]
-        client = self.create_client(srv_type, service, callback_group=self._group)
-        try:
-            return self._call_with(client, request, work)
-        finally:
-            self.destroy_client(client)
+        """Call a stage with its shared client.
 
-    def _call_with(self, client, request, work):
+        A client created for one call lost answers under load: the client sees the service
+        before the service has matched the client's reply reader, and rmw_fastrtps drops a reply
+        whose reader is not matched within 100 ms ("failed to send response (timeout): client
+        will not receive response"), so the call waited for its stage_timeout. A client lives on
+        across calls; a new one waits CLIENT_SETTLE s after it first sees the service. It is
+        destroyed after CLIENT_IDLE s without calls (:meth:`_drop_idle_clients`), so a stage whose
+        direct caller leaves sees no client of this ranker while the ranker is idle.
+        """
+        with self._pool_lock:
+            entry = self._stage_pool.get(name)
+            if entry is None:
+                srv_type, service = self._stages[name]
+                entry = self._stage_pool[name] = {
+                    'client': self.create_client(srv_type, service, callback_group=self._group),
+                    'calls': 0, 'settled': False, 'last': time.monotonic()}
+            entry['calls'] += 1
+        abandoned = False
+        try:
+            return self._call_with(entry, request, work)
+        except Cancelled:
+            abandoned = True
+            raise
+        finally:
+            with self._pool_lock:
+                entry['calls'] -= 1
+                entry['last'] = time.monotonic()
+                if abandoned and self._stage_pool.get(name) is entry:
+                    del self._stage_pool[name]   # retired: the next call makes a new one
+                if self._stage_pool.get(name) is not entry and entry['calls'] == 0:
+                    self.destroy_client(entry['client'])
+
+    def _drop_idle_clients(self):
+        now = time.monotonic()
+        with self._pool_lock:
+            for name, entry in list(self._stage_pool.items()):
+                if entry['calls'] == 0 and now - entry['last'] > CLIENT_IDLE:
+                    del self._stage_pool[name]
+                    self.destroy_client(entry['client'])
+
+    def _call_with(self, entry, request, work):
+        client = entry['client']
         srv = self.resolve_service_name(client.srv_name)
         asked = time.monotonic()
         end = min(asked + self._timeout, work.deadline)
+        appeared = not client.service_is_ready()
         while not client.service_is_ready():
             work.check()
             if time.monotonic() > min(end, asked + SERVICE_WAIT):
                 raise StageError(f'{srv} is not available')
             time.sleep(PRESENCE_POLL)
+        if appeared or not entry['settled']:
+            # a new client, or a service that (re)appeared: let it match this client's reader
+            time.sleep(CLIENT_SETTLE)
+            entry['settled'] = True
         done = threading.Event()
         future = client.call_async(request)
         future.add_done_callback(lambda _: done.set())
