@@ -67,7 +67,7 @@
 - {id: cli/score-truncated-row, argv: [score, --model, '${model_bad_card}', --data,
    '${tries_truncated}'], expect: not a graspq model card|truncated}
 - {id: cli/score-truncated-row-default-model, argv: [score, --model, '${default_model}', --data,
-   '${tries_truncated}'], expect: has 52 fields, the header 54}
+   '${tries_truncated}'], expect: 'has \d+ fields, the header \d+ \(truncated or malformed row\)'}
 - {id: cli/score-not-utf8, argv: [score, --model, '${default_model}', --data, '${tries_not_utf8}'],
    expect: not UTF-8}
 - {id: cli/score-missing-data, argv: [score, --model, '${default_model}', --data, '${missing}'],

@@ -5,6 +5,7 @@ tables and JSON inputs, built at run time (binary garbage is generated, not comm
 folder of the suite under test (the file policy lets the nodes read it), ``outside`` is not.
 """
 
+import gzip
 import json
 import os
 from pathlib import Path
@@ -14,7 +15,7 @@ import shutil
 ROOT = Path(__file__).resolve().parents[2]
 BARRETT = ROOT / 'graspq_core' / 'src' / 'graspq_core' / 'hands' / 'barrett'
 SAMPLE_BAG = ROOT / 'bags' / 'sample' / 'box_barrett'
-TRIES = ROOT / 'datasets' / 'default_campaign' / 'seed3' / 'tries.csv'
+TRIES = ROOT / 'datasets' / 'default_campaign' / 'seed7' / 'tries.csv.gz'
 
 
 def _garbage(n, seed):
@@ -164,7 +165,7 @@ def build(inside, outside):
     # --- try tables
     t = outside / 'tables'
     t.mkdir()
-    text = TRIES.read_text()
+    text = gzip.decompress(TRIES.read_bytes()).decode()
     (t / 'truncated.csv').write_text(text[:len(text) - 40])
     f['tries_truncated'] = t / 'truncated.csv'
     (t / 'not_utf8.csv').write_bytes(text.encode()[:2000] + b'\xff\xfe\n')
