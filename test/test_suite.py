@@ -59,6 +59,21 @@ def test_rank_grasps_order_fields_and_markers(suite):
     node.destroy_subscription(sub)
 
 
+def test_ranked_grasps_pass_the_executors_checks_at_the_pose_ranked_for(suite):
+    from graspq_core.ranking import GraspPipeline
+    from graspq_core.types import Pose
+    from graspq_nodes.conversions import candidate_from_msg, pose_to_msg
+    pipeline = GraspPipeline(tables=False)
+    checker = pipeline.reachability(OBJECT, HAND)
+    rest = Pose.from_matrix(checker.world.resting_pose(0), 'world')
+    r = rank(suite['node'], max_grasps=5, object_pose=pose_to_msg(rest))
+    assert r.success and r.grasps, r.message
+    for g in r.grasps:   # what the executor's step 3 would find, without noise
+        reach = checker.check(candidate_from_msg(g.evaluation.candidate), rest.matrix())
+        assert reach.reason == 'ok', (g.rank, reach.reason)
+    checker.close()
+
+
 def test_bad_requests_get_clear_answers_and_the_nodes_keep_serving(suite):
     node = suite['node']
     bad = rank(node, object_id='no_such_object')

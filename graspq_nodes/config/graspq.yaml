@@ -39,6 +39,7 @@
 /**/grasp_ranker:
   ros__parameters:
     in_process: false
+    reachable_only: true               # only grasps the executor's arm can carry out at the object pose
     max_candidates: 200
     max_candidates_limit: 2000
     stage_timeout: 60.0

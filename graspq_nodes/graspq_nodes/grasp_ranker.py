@@ -3,8 +3,13 @@ namespace, /graspq by default).
 
 It composes the other stages through their services (names are parameters), so another candidate
 generator or predictor can be plugged in; ``in_process: true`` runs the same stages in this
-process instead (no generator / evaluator / predictor nodes needed). The ranked grasps are
-published as markers on ranked_grasps/markers, coloured by predicted success.
+process instead (no generator / evaluator / predictor nodes needed). Either way the ranker gives
+the model the object's context (mass and volume from the library or the mesh, gravity in the
+object frame from the object pose) and, with ``reachable_only`` (default), hands out only grasps
+the executor's arm can carry out at the object pose (graspq_core's ReachabilityChecker: IK of
+the pre-grasp, grasp and lifted poses, robot clear of the table, checked in predicted order);
+its message counts what it dropped by reason. The ranked grasps are published as markers on
+ranked_grasps/markers, coloured by predicted success.
 
 A stage that does not answer within ``stage_timeout``, disappears from the graph while it works on
 a request (its node stopped or was restarted) or answers an error gives the caller
@@ -14,15 +19,16 @@ own deadline passes or the node stops.
 
 import threading
 import time
+from collections import Counter
 
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import PoseStamped, Vector3
 from graspq_msgs.msg import GraspEvaluation, RankedGrasp
 from graspq_msgs.srv import EvaluateGrasps, GenerateCandidates, PredictGrasps, RankGrasps
 from rclpy.callback_groups import ReentrantCallbackGroup
 from visualization_msgs.msg import MarkerArray
 
 from graspq_core.errors import GraspqError, InputError
-from graspq_core.ranking import GraspPipeline
+from graspq_core.ranking import GraspPipeline, ranking_context
 from graspq_nodes import conversions as cv
 from graspq_nodes import names, qos
 from graspq_nodes import validation as check
@@ -68,14 +74,20 @@ class GraspRanker(GuardedNode):
                               names.PREDICT_GRASPS)}
         model = declare(self, 'model', '', "in-process mode: model directory in data_dirs ('' = "
                         'the shipped model)', read_only=True)
+        self._reachable_only = declare(self, 'reachable_only', True,
+                                       'hand out only grasps the executor can carry out at the '
+                                       'object pose (world frame of the executor)',
+                                       read_only=True)
         self._latest_pose = None
         self._pose_lock = threading.Lock()
         group = ReentrantCallbackGroup()
+        from graspq_nodes.stage import Stage
+        # objects and hands under the node's file policy: the context and the arm's checks need
+        # them in both modes
+        self.stage = Stage(self, GraspPipeline())
+        self.pipeline = self.stage.pipeline
         if self._in_process:
-            from graspq_nodes.stage import Stage
             from graspq_nodes.success_predictor import load_allowed
-            self.stage = Stage(self, GraspPipeline())
-            self.pipeline = self.stage.pipeline
             self.predictor, self.model_id = load_allowed(self.stage.policy, model)
         else:
             # one client per stage, shared by the calls (see _call for why not one per call);
@@ -188,7 +200,7 @@ class GraspRanker(GuardedNode):
             raise StageError(f'{srv}: {response.message}')
         return response
 
-    def _rank_services(self, request, object_pose, n_candidates, seed, work):
+    def _rank_services(self, request, object_pose, n_candidates, seed, work, context):
         """(list of (evaluation msg, prediction msg) by predicted success, n_cand, n_eval)."""
         gen = self._call('generate', GenerateCandidates.Request(
             object_id=request.object_id, hand=request.hand,
@@ -202,14 +214,18 @@ class GraspRanker(GuardedNode):
         closed = [e for e in ev.evaluations if e.closure_status == GraspEvaluation.CLOSURE_OK]
         if not closed:
             return [], len(candidates), 0
-        pr = self._call('predict', PredictGrasps.Request(evaluations=closed), work)
+        pr = self._call('predict', PredictGrasps.Request(
+            evaluations=closed, object_mass=context['object_mass'],
+            object_volume=context['object_volume'],
+            gravity=Vector3(x=context['gravity_x'], y=context['gravity_y'],
+                            z=context['gravity_z'])), work)
         if len(pr.predictions) != len(closed):
             raise StageError('the predictor answered another number of predictions')
         pairs = sorted(zip(closed, pr.predictions), key=lambda ep: -ep[1].success_probability)
         return pairs, len(candidates), len(closed)
 
     # --- the same stages in this process ----------------------------------------------------------
-    def _rank_in_process(self, request, object_pose, n_candidates, seed, work):
+    def _rank_in_process(self, request, object_pose, n_candidates, seed, work, context):
         """The steps of GraspPipeline.rank, with the request's bounds checked between blocks."""
         from graspq_nodes.metric_evaluator import BLOCK
         from graspq_nodes.success_predictor import predict_rows
@@ -217,13 +233,16 @@ class GraspRanker(GuardedNode):
         hand_key, _ = self.stage.hand(request.hand)
         candidates = self.pipeline.generate(object_key, hand_key, n_candidates, seed,
                                             object_pose)
+        resting = self.pipeline.resting_pose_of(object_key, object_pose)
         closures = []
         for start in range(0, len(candidates), BLOCK):
             work.check()
-            closures += self.pipeline.evaluate(object_key, candidates[start:start + BLOCK])
+            closures += self.pipeline.evaluate(object_key, candidates[start:start + BLOCK],
+                                               orientation_id=resting)
         usable = [(c, r) for c, r in zip(candidates, closures)
                   if r.status == 'ok' and r.metrics is not None]
-        rows = [{**r.metrics.raw, 'force_closure': r.metrics.force_closure} for _, r in usable]
+        rows = [{**r.metrics.raw, 'force_closure': r.metrics.force_closure, **context}
+                for _, r in usable]
         predictions = predict_rows(self.predictor, rows)
         order = sorted(range(len(usable)), key=lambda i: -predictions[i]['success_probability'])
         stamp = self.get_clock().now().to_msg()
@@ -247,18 +266,31 @@ class GraspRanker(GuardedNode):
         n_candidates = check.count(request.max_candidates or self._default_candidates, self._cap,
                                    'max_candidates')
         object_pose = self._object_pose(request)
+        object_key, obj = self.stage.object(request.object_id)
+        hand_key, _ = self.stage.hand(request.hand)
+        context = ranking_context(obj, object_pose)
         rank = self._rank_in_process if self._in_process else self._rank_services
-        pairs, n_cand, n_eval = rank(request, object_pose, n_candidates, seed, work)
+        pairs, n_cand, n_eval = rank(request, object_pose, n_candidates, seed, work, context)
         stamp = self.get_clock().now().to_msg()
-        kept, poses = [], []
+        kept, poses, dropped = [], [], Counter()
+        checker = self.pipeline.reachability(object_key, hand_key) \
+            if self._reachable_only else None
         for evaluation, prediction in pairs:
+            if len(kept) >= request.max_grasps:
+                break
             if prediction.success_probability < request.min_success_probability:
+                dropped['below_min_success'] += 1
                 continue
+            if checker is not None:   # the arm's checks cost more: only until enough are kept
+                work.check()
+                reach = checker.check(cv.candidate_from_msg(evaluation.candidate),
+                                      object_pose.matrix())
+                if reach.reason != 'ok':
+                    dropped[reach.reason] += 1
+                    continue
             pose = object_pose.compose(cv.pose_from_msg(evaluation.candidate.hand_pose, 'object'))
             kept.append((evaluation, prediction))
             poses.append(pose)
-            if len(kept) >= request.max_grasps:
-                break
         response.n_candidates, response.n_evaluated = n_cand, n_eval
         for i, ((evaluation, prediction), pose) in enumerate(zip(kept, poses)):
             response.grasps.append(RankedGrasp(rank=i + 1, evaluation=evaluation,
@@ -268,7 +300,9 @@ class GraspRanker(GuardedNode):
                                             object_pose.frame_id, stamp))
         response.success = True
         response.message = (f'{len(kept)} grasps ranked of {n_eval} closed '
-                            f'({n_cand} candidates)')
+                            f'({n_cand} candidates)' + ('; dropped: ' + ', '.join(
+                                f'{k} {v}' for k, v in sorted(dropped.items()))
+                                if dropped else ''))
         return response
 
 
