@@ -124,11 +124,36 @@ def test_execute_feedback_tries_and_bag(suite):
     d = math.dist([t0.estimated_object_pose.pose.position.x, t0.estimated_object_pose.pose.position.y],
                   [t0.true_object_pose.pose.position.x, t0.true_object_pose.pose.position.y])
     assert 0.0 < d < 0.03
+    # the post-closure model predicted every try that closed with contact
+    assert len(result.predicted_success) == len(result.tries)
+    for t, p in zip(result.tries, result.predicted_success):
+        assert (0.0 <= p <= 1.0) if t.contacts else math.isnan(p)
     assert os.path.isdir(result.bag_path)
     recorded = {r.try_id for r in read_tries(result.bag_path)}
     assert {t.try_id for t in result.tries} <= recorded
     suite['bag'] = result.bag_path
     suite['tries'] = result.tries
+
+
+def test_a_try_predicted_below_the_goals_threshold_is_released_instead_of_lifted(suite):
+    goal = _top_down_goal(1, 1)
+    goal.abort_below_success = 1.0   # no prediction reaches 1: every closed try is released
+    feedback = []
+    result = _execute(suite, goal, feedback)
+    assert result.success, result.message
+    # Not valid tries do not count for the stopping rule: the executor tries again, up to its cap
+    assert result.tries and len(result.predicted_success) == len(result.tries)
+    for t, p in zip(result.tries, result.predicted_success):
+        if t.contacts:
+            assert (t.score.value, t.reason, t.last_step.value) == (0, 'predicted_to_fail',
+                                                                   ProtocolStep.CLOSE)
+            assert 0.0 <= p < 1.0
+    if any(t.contacts for t in result.tries):
+        assert ProtocolStep.LIFT not in {f.step.value for f in feedback}
+    bad = _top_down_goal(1, 1)
+    bad.abort_below_success = 2.0
+    refused = _execute(suite, bad, [])
+    assert not refused.success and 'abort_below_success' in refused.message
 
 
 def test_cancel_mid_protocol_releases_and_stops(suite):

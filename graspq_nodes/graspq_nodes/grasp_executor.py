@@ -62,6 +62,10 @@ class GraspExecutor(GuardedNode):
                                 'kg/m^3 of meshes loaded from data_dirs', **ro)
         self.policy = check.declare_policy(self)
         self.workspace = check.Workspace.declare(self)
+        post = declare(self, 'post_closure_model', '',
+                       "post-closure model directory in data_dirs ('' = the shipped one, 'none' "
+                       '= no post-closure prediction)', **ro)
+        self._post_closure = self._load_post_closure(post)
         if not 0 < rate <= 1000 or not 0 < self._pose_timeout <= 60:
             raise InputError('publish_rate_hz must be in (0, 1000] and pose_timeout in (0, 60]')
         if not 0 <= self._orientation <= 100 or not 0 <= self._seed <= check.MAX_SEED:
@@ -189,6 +193,15 @@ class GraspExecutor(GuardedNode):
         self._drop_world()
 
     # --- the action -----------------------------------------------------------------------------
+    def _load_post_closure(self, path):
+        if path == 'none':
+            return None
+        from graspq_core.learning.persistence import load_model, post_closure_model_path
+        if path == '':
+            return load_model(post_closure_model_path())
+        from graspq_nodes.success_predictor import load_allowed
+        return load_allowed(self.policy, path)[0]
+
     def _on_goal(self, goal):
         return GoalResponse.REJECT if self.stopping.is_set() else GoalResponse.ACCEPT
 
@@ -211,6 +224,10 @@ class GraspExecutor(GuardedNode):
                              f'(max_tries_limit), got {max(goal.min_tries, goal.max_tries)}')
         from graspq_core.execution.clusters import StopRule
         rule = StopRule(goal.min_tries or 3, goal.max_tries or 5).validate()
+        check.finite(goal.abort_below_success, 'abort_below_success', 0.0, 1.0)
+        if goal.abort_below_success > 0 and self._post_closure is None:
+            raise InputError('abort_below_success needs a post-closure model '
+                             "(post_closure_model is 'none')")
         object_id = candidate.object_id or self._default_object
         hand = candidate.hand or self._default_hand
         with self._sim_lock:
@@ -244,16 +261,28 @@ class GraspExecutor(GuardedNode):
             result.success, result.message = False, one_line(exc)
             return result
 
+        gate = None
+        if self._post_closure is not None:
+            from graspq_core.learning.post_closure import PostClosureGate
+            gate = PostClosureGate(self._post_closure, handle.request.abort_below_success)
+
+        def predicted():
+            last = gate.last if gate is not None else None
+            return float('nan') if last is None else float(last['success_probability'])
+
         def on_step(step, try_index):
+            if step == 'INITIAL_POSE' and gate is not None:
+                gate.last = None
             handle.publish_feedback(ExecuteGrasp.Feedback(
                 step=ProtocolStep(value=PROTOCOL_STEPS.index(step)), try_index=try_index,
-                state=f'try {try_index + 1}: {step.lower().replace("_", " ")}'))
+                state=f'try {try_index + 1}: {step.lower().replace("_", " ")}',
+                predicted_success=predicted()))
 
         writer = self._bag()
         self._goals += 1
         cluster_id = f'{candidate.id}/o{self._orientation}/{variant}'
         goal_tag = f'{time.strftime("%H%M%S")}-{self._goals}'
-        done = []
+        done, predictions = [], []
 
         def run_one(try_index):
             # the same candidate may be executed by several goals: try ids stay unique
@@ -262,8 +291,9 @@ class GraspExecutor(GuardedNode):
             tried = run_try(world, kin, candidate, orientation_id=self._orientation,
                             rng=self._rng, try_index=try_index, ids=ids, on_step=on_step,
                             cancel=lambda: handle.is_cancel_requested or self.stopping.is_set(),
-                            estimate_pose=self._estimate_pose)
+                            estimate_pose=self._estimate_pose, after_close=gate)
             if not tried.cancelled:
+                predictions.append(predicted())
                 writer.write_try(tried.record, tried.stream)
                 self._exp_pub.publish(cv.experimental_grasp_to_msg(
                     tried.record, self.get_clock().now().to_msg()))
@@ -280,6 +310,7 @@ class GraspExecutor(GuardedNode):
                 self._drop_world()
         records = list(done)
         result.tries = [cv.experimental_grasp_to_msg(r) for r in records]
+        result.predicted_success = predictions[:len(records)]
         result.cluster_label = GraspClass(value=GRASP_CLASSES.index(
             label([r.score for r in records]) or 'UNLABELED'))
         result.bag_path = self.bag_path

@@ -226,6 +226,11 @@ def default_model_path():
     return str(resources.files('graspq_core') / 'data' / 'models' / 'default')
 
 
+def post_closure_model_path():
+    """Directory of the shipped post-closure model (trained on the grasps closed at step 5)."""
+    return str(resources.files('graspq_core') / 'data' / 'models' / 'post_closure')
+
+
 def load_default_predictor():
     """The shipped default predictor; InputError saying how to get one when it is absent."""
     path = default_model_path()
