@@ -268,6 +268,18 @@ def world_pose(x=0.6, y=0.0, z=0.0, frame='world'):
     return pose
 
 
+def resting_pose(object_id, x=0.5, y=0.0, table_height=0.30):
+    """PoseStamped (world) of a built-in object in its most probable stable pose on the table
+    at (x, y): a pose the ranker can plan for (a world_pose() at z = 0 is inside the table)."""
+    from graspq_core.objects import load_object
+    from graspq_core.types import Pose
+    from graspq_nodes.conversions import pose_to_msg
+    m = load_object(object_id).stable_poses()[0][0].copy()
+    m[0, 3], m[1, 3] = x, y
+    m[2, 3] += table_height
+    return pose_to_msg(Pose.from_matrix(m, 'world'))
+
+
 def execute(suite, goal, feedback=None, cancel_when=None, timeout=600):
     """Send a goal to the suite's executor; returns the result (status in suite['last_status'])."""
     action = suite['action']

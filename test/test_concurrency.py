@@ -14,7 +14,7 @@ import time
 
 import pytest
 
-from conftest import call, Client, ROOT, world_pose
+from conftest import call, Client, resting_pose, ROOT, world_pose
 from test_corpus import canon
 
 pytestmark = pytest.mark.ros
@@ -31,7 +31,8 @@ def _rank_requests():
             # reach below it or close on nothing
             object_id='cylinder' if i % 4 == 2 else 'bottle', hand=('barrett', 'sdh')[(i // 2) % 2],
             max_grasps=4, max_candidates=16, seed=100 + i,
-            object_pose=world_pose(0.55 + 0.01 * (i % 5), -0.05 + 0.02 * (i % 3))))
+            object_pose=resting_pose('cylinder' if i % 4 == 2 else 'bottle',
+                                     0.55 + 0.01 * (i % 5), -0.05 + 0.02 * (i % 3))))
     return out
 
 

@@ -14,7 +14,8 @@ import time
 import pytest
 
 from conftest import (call, execute as _execute, graspq_exe, HAND, OBJECT,  # noqa: F401
-                      Process, rank, ROOT, top_down_goal as _top_down_goal, wait_for)
+                      Process, rank, resting_pose, ROOT, top_down_goal as _top_down_goal,
+                      wait_for)
 
 rclpy = pytest.importorskip('rclpy')
 from geometry_msgs.msg import PoseStamped  # noqa: E402
@@ -33,7 +34,9 @@ def test_rank_grasps_order_fields_and_markers(suite):
     markers = []
     sub = node.create_subscription(MarkerArray, '/graspq/ranked_grasps/markers', markers.append, 10)
     time.sleep(0.5)
-    r = rank(node, max_grasps=5)
+    # the pose ranked for, explicitly: earlier goals of the session may have left the object
+    # lying where the tracker now sees it
+    r = rank(node, max_grasps=5, object_pose=resting_pose(OBJECT, 0.5, 0.0))
     assert r.success, r.message
     assert r.n_candidates > 0 and 0 < r.n_evaluated <= r.n_candidates
     assert 1 <= len(r.grasps) <= 5

@@ -209,6 +209,7 @@ class GraspRanker(GuardedNode):
         candidates = gen.candidates.candidates
         if not candidates:
             return [], 0, 0
+        context = context()   # after the generator accepted the object and hand
         ev = self._call('evaluate', EvaluateGrasps.Request(object_id=request.object_id,
                                                            candidates=candidates), work)
         closed = [e for e in ev.evaluations if e.closure_status == GraspEvaluation.CLOSURE_OK]
@@ -234,6 +235,7 @@ class GraspRanker(GuardedNode):
         candidates = self.pipeline.generate(object_key, hand_key, n_candidates, seed,
                                             object_pose)
         resting = self.pipeline.resting_pose_of(object_key, object_pose)
+        context = context()
         closures = []
         for start in range(0, len(candidates), BLOCK):
             work.check()
@@ -266,15 +268,19 @@ class GraspRanker(GuardedNode):
         n_candidates = check.count(request.max_candidates or self._default_candidates, self._cap,
                                    'max_candidates')
         object_pose = self._object_pose(request)
-        object_key, obj = self.stage.object(request.object_id)
-        hand_key, _ = self.stage.hand(request.hand)
-        context = ranking_context(obj, object_pose)
+
+        def context():
+            # resolved where the stages have checked the names: their errors reach the caller
+            return ranking_context(self.stage.object(request.object_id)[1], object_pose)
+
         rank = self._rank_in_process if self._in_process else self._rank_services
         pairs, n_cand, n_eval = rank(request, object_pose, n_candidates, seed, work, context)
         stamp = self.get_clock().now().to_msg()
         kept, poses, dropped = [], [], Counter()
-        checker = self.pipeline.reachability(object_key, hand_key) \
-            if self._reachable_only else None
+        checker = None
+        if self._reachable_only and pairs:
+            checker = self.pipeline.reachability(self.stage.object(request.object_id)[0],
+                                                 self.stage.hand(request.hand)[0])
         for evaluation, prediction in pairs:
             if len(kept) >= request.max_grasps:
                 break
