@@ -13,7 +13,6 @@ import pytest
 from conftest import ROOT, wait_for
 
 rclpy = pytest.importorskip('rclpy')
-from rclpy.action import ActionClient  # noqa: E402
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 
 from graspq_msgs.action import ExecuteGrasp  # noqa: E402
@@ -76,47 +75,50 @@ def test_services_round_trip(client_node):
     assert not bad.success and 'max_grasps' in bad.message
 
 
-def _action_client(node):
-    client = ActionClient(node, ExecuteGrasp, '/canned/execute_grasp')
-    assert client.wait_for_server(timeout_sec=20.0)
-    return client
+@pytest.fixture
+def caller(client_node):
+    # spun by the test's own thread: ros2/rclpy#1123 loses goal responses spun elsewhere
+    from conftest import ActionCaller
+    c = ActionCaller(ExecuteGrasp, '/canned/execute_grasp')
+    assert c.wait_for_server(20.0)
+    yield c
+    c.close()
 
 
-def test_action_feedback_and_result(client_node):
-    client = _action_client(client_node)
+def test_action_feedback_and_result(caller):
     feedback = []
     goal = ExecuteGrasp.Goal(variant='light', min_tries=3, max_tries=2)
     goal.candidate.id = 'c7'
-    send = client.send_goal_async(goal, feedback_callback=lambda f: feedback.append(f.feedback))
-    assert wait_for(send.done, 20)
+    send = caller.client.send_goal_async(goal,
+                                         feedback_callback=lambda f: feedback.append(f.feedback))
+    assert caller.until(send.done, 20)
     handle = send.result()
     assert handle.accepted
     result_future = handle.get_result_async()
-    assert wait_for(result_future.done, 30)
+    assert caller.until(result_future.done, 30)
     result = result_future.result().result
     assert result.success and result.cluster_label.value == GraspClass.ROBUST
     assert [t.try_id for t in result.tries] == ['c7-t0', 'c7-t1']
     assert all(t.score.value == GraspOutcome.SUCCESS for t in result.tries)
     # feedback and result travel on their own topics: the last feedback may come after the result
-    wait_for(lambda: len(feedback) >= 20, 10)
+    caller.until(lambda: len(feedback) >= 20, 10)
     steps = [(f.try_index, f.step.value) for f in feedback]
     assert steps == [(t, s) for t in range(2) for s in range(1, 11)]
 
 
-def test_action_cancel(client_node):
-    client = _action_client(client_node)
+def test_action_cancel(caller):
     feedback = []
     goal = ExecuteGrasp.Goal(max_tries=5)
     goal.candidate.id = 'c1'
-    send = client.send_goal_async(goal, feedback_callback=lambda f: feedback.append(f))
-    assert wait_for(send.done, 20)
+    send = caller.client.send_goal_async(goal, feedback_callback=lambda f: feedback.append(f))
+    assert caller.until(send.done, 20)
     handle = send.result()
-    assert wait_for(lambda: len(feedback) >= 3, 20)
+    assert caller.until(lambda: len(feedback) >= 3, 20)
     cancel = handle.cancel_goal_async()
-    assert wait_for(cancel.done, 20)
+    assert caller.until(cancel.done, 20)
     assert len(cancel.result().goals_canceling) == 1
     result_future = handle.get_result_async()
-    assert wait_for(result_future.done, 20)
+    assert caller.until(result_future.done, 20)
     result = result_future.result()
     assert result.status == 5  # action_msgs/GoalStatus.STATUS_CANCELED
     assert not result.result.success
