@@ -70,7 +70,17 @@ def main():
         rank_client = node.create_client(RankGrasps, '/graspq/rank_grasps')
         if not rank_client.wait_for_service(timeout_sec=60):
             raise RuntimeError('grasp_ranker did not come up (see log/demo/)')
-        time.sleep(1.0)  # let the tracker's first poses reach the ranker
+        # the tracker publishes once the executor's simulation gave it the object's ground truth
+        from geometry_msgs.msg import PoseStamped
+        poses = []
+        sub = node.create_subscription(PoseStamped, '/graspq/object_pose', poses.append, 10)
+        end = time.monotonic() + 90
+        while not poses and time.monotonic() < end:
+            time.sleep(0.1)
+        node.destroy_subscription(sub)
+        if not poses:
+            raise RuntimeError('no tracked object pose on /graspq/object_pose (see log/demo/)')
+        time.sleep(0.5)  # the ranker's subscription gets it too
         t0 = time.monotonic()
         request = RankGrasps.Request(object_id=args.object, hand=args.hand, max_grasps=args.rank,
                                      max_candidates=args.candidates, seed=args.seed)
