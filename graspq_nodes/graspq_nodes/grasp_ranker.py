@@ -200,7 +200,7 @@ class GraspRanker(GuardedNode):
             raise StageError(f'{srv}: {response.message}')
         return response
 
-    def _rank_services(self, request, object_pose, n_candidates, seed, work, context):
+    def _rank_services(self, request, object_pose, n_candidates, seed, work, context_of):
         """(list of (evaluation msg, prediction msg) by predicted success, n_cand, n_eval)."""
         gen = self._call('generate', GenerateCandidates.Request(
             object_id=request.object_id, hand=request.hand,
@@ -209,7 +209,7 @@ class GraspRanker(GuardedNode):
         candidates = gen.candidates.candidates
         if not candidates:
             return [], 0, 0
-        context = context()   # after the generator accepted the object and hand
+        context = context_of()   # after the generator accepted the object and hand
         ev = self._call('evaluate', EvaluateGrasps.Request(object_id=request.object_id,
                                                            candidates=candidates), work)
         closed = [e for e in ev.evaluations if e.closure_status == GraspEvaluation.CLOSURE_OK]
@@ -226,7 +226,7 @@ class GraspRanker(GuardedNode):
         return pairs, len(candidates), len(closed)
 
     # --- the same stages in this process ----------------------------------------------------------
-    def _rank_in_process(self, request, object_pose, n_candidates, seed, work, context):
+    def _rank_in_process(self, request, object_pose, n_candidates, seed, work, context_of):
         """The steps of GraspPipeline.rank, with the request's bounds checked between blocks."""
         from graspq_nodes.metric_evaluator import BLOCK
         from graspq_nodes.success_predictor import predict_rows
@@ -235,7 +235,7 @@ class GraspRanker(GuardedNode):
         candidates = self.pipeline.generate(object_key, hand_key, n_candidates, seed,
                                             object_pose)
         resting = self.pipeline.resting_pose_of(object_key, object_pose)
-        context = context()
+        context = context_of()
         closures = []
         for start in range(0, len(candidates), BLOCK):
             work.check()
@@ -269,12 +269,12 @@ class GraspRanker(GuardedNode):
                                    'max_candidates')
         object_pose = self._object_pose(request)
 
-        def context():
+        def context_of():
             # resolved where the stages have checked the names: their errors reach the caller
             return ranking_context(self.stage.object(request.object_id)[1], object_pose)
 
         rank = self._rank_in_process if self._in_process else self._rank_services
-        pairs, n_cand, n_eval = rank(request, object_pose, n_candidates, seed, work, context)
+        pairs, n_cand, n_eval = rank(request, object_pose, n_candidates, seed, work, context_of)
         stamp = self.get_clock().now().to_msg()
         kept, poses, dropped = [], [], Counter()
         checker = None

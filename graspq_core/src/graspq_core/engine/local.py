@@ -153,28 +153,10 @@ class LocalEngine:
             self.log.end_batch()
 
     def map(self, fn, tasks, weight=None):
-        """Yield ``fn(task)`` for every task, in task order."""
-        tasks = list(tasks)
-        batch = self.log.begin_batch()
-        try:
-            if self._in_process(len(tasks)):
-                self._init_here()
-                for task in tasks:
-                    result, info = timed_call(fn, task)
-                    self.log.add(batch, info, _units(weight, result))
-                    yield result
-                return
-            futures = [self.submit(timed_call, fn, task) for task in tasks]
-            try:
-                for future in futures:
-                    result, info = future.result()
-                    self.log.add(batch, info, _units(weight, result))
-                    yield result
-            except BrokenProcessPool as exc:
-                self._pool = None
-                raise EngineUnavailable(f'a worker process died ({exc})') from None
-            finally:
-                for future in futures:
-                    future.cancel()
-        finally:
-            self.log.end_batch()
+        """Yield ``fn(task)`` for every task, in task order (:meth:`as_completed`, reordered)."""
+        done, following = {}, 0
+        for i, result in self.as_completed(fn, tasks, weight):
+            done[i] = result
+            while following in done:
+                yield done.pop(following)
+                following += 1
