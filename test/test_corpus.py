@@ -198,7 +198,8 @@ def test_bad_goal(suite, corpus, good_goal, case_id):
     one_clear_line(result.message)
     assert re.search(c['expect'], result.message), result.message
     again = execute(suite, good_goal, timeout=120)
-    assert again.success and len(again.tries) == 1, again.message
+    assert again.success and len(again.tries) == 1, (
+        again.message + ': ' + ', '.join(f'{t.reason} at {t.last_step.value}' for t in again.tries))
 
 
 # --- parameters --------------------------------------------------------------------------------------

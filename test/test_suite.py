@@ -62,6 +62,25 @@ def test_rank_grasps_order_fields_and_markers(suite):
     node.destroy_subscription(sub)
 
 
+def test_tracked_poses_carry_the_stamp_of_the_ground_truth_they_measured(suite):
+    # the executor waits for a tracked pose stamped at or after the truth it published: with
+    # arrival order instead, a loaded machine let a try plan on the object before it was put back
+    node = suite['node']
+    truths, tracked = [], []
+    subs = [node.create_subscription(PoseStamped, '/graspq/sim/object_pose_true', truths.append,
+                                     100),
+            node.create_subscription(PoseStamped, '/graspq/object_pose', tracked.append, 100)]
+    try:
+        assert wait_for(lambda: len(tracked) >= 8, 20)
+    finally:
+        for sub in subs:
+            node.destroy_subscription(sub)
+    published = {(m.header.stamp.sec, m.header.stamp.nanosec) for m in truths}
+    # the first estimates may measure a truth sent before this test subscribed
+    measured = [(m.header.stamp.sec, m.header.stamp.nanosec) for m in tracked[3:]]
+    assert measured and all(stamp in published for stamp in measured), (measured, published)
+
+
 def test_ranked_grasps_pass_the_executors_checks_at_the_pose_ranked_for(suite):
     from graspq_core.ranking import GraspPipeline
     from graspq_core.types import Pose

@@ -27,6 +27,7 @@ from graspq_msgs.msg import ExperimentalGrasp, GraspCandidateArray, GraspClass, 
 import numpy as np
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+from rclpy.time import Time
 
 from graspq_core.constants import GRASP_CLASSES, PROTOCOL_STEPS
 from graspq_core.errors import GraspqError, InputError
@@ -74,7 +75,8 @@ class GraspExecutor(GuardedNode):
         self._sim = None          # (key, World, ArmKinematics)
         self._sim_lock = threading.Lock()
         self._truth = None        # latest ground-truth Pose (world frame)
-        self._tracked = None      # (receive time, Pose)
+        self._truth_lock = threading.Lock()
+        self._tracked = None      # (stamp, ns; Pose)
         self._tracked_event = threading.Condition()
         self._known = OrderedDict()  # candidate id -> GraspCandidate msg seen on candidates
         self._writer = None
@@ -101,7 +103,7 @@ class GraspExecutor(GuardedNode):
     def _on_tracked(self, msg):
         pose = self.workspace.object_pose(msg, 'tracked object pose')
         with self._tracked_event:
-            self._tracked = (time.monotonic(), pose)
+            self._tracked = (Time.from_msg(msg.header.stamp).nanoseconds, pose)
             self._tracked_event.notify_all()
 
     def _on_candidates(self, msg):
@@ -113,20 +115,27 @@ class GraspExecutor(GuardedNode):
         while len(self._known) > KNOWN_CANDIDATES:
             self._known.popitem(last=False)
 
-    def _publish_truth(self):
-        truth = self._truth
-        if truth is not None:
-            self._truth_pub.publish(cv.pose_to_msg(truth, self.get_clock().now().to_msg()))
+    def _publish_truth(self, truth=None):
+        """Publish the ground truth (``truth``, or the latest) stamped now; returns the stamp
+        (ns). Under one lock, so a timer tick cannot stamp an older pose after a newer one."""
+        with self._truth_lock:
+            if truth is not None:
+                self._truth = truth
+            if self._truth is None:
+                return None
+            now = self.get_clock().now()
+            self._truth_pub.publish(cv.pose_to_msg(self._truth, now.to_msg()))
+            return now.nanoseconds
 
     def _estimate_pose(self, true_pose):
-        """Step 2: publish the ground truth, wait for the tracker's next (noisy) pose."""
-        self._truth = true_pose
-        asked = time.monotonic()
-        self._truth_pub.publish(cv.pose_to_msg(true_pose, self.get_clock().now().to_msg()))
+        """Step 2: publish the ground truth, wait for a tracked pose of the object as it is now:
+        one stamped at or after this ground truth (the tracker stamps with what it measured; a
+        pose that merely arrives later may still be of the object before it was put back)."""
+        asked = self._publish_truth(true_pose)
         with self._tracked_event:
             fresh = self._tracked_event.wait_for(
                 lambda: self.stopping.is_set() or (self._tracked is not None
-                                                   and self._tracked[0] > asked + 0.05),
+                                                   and self._tracked[0] >= asked),
                 timeout=self._pose_timeout)
             if not fresh or self.stopping.is_set():
                 return None

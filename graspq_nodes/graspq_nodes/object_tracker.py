@@ -63,7 +63,9 @@ class ObjectTracker(GuardedNode):
         # until its first message
         static = self.workspace.object_pose(pose_to_msg(Pose(np.array(position, float), q, frame)),
                                             'position')
-        self._truth = None if truth_topic else static
+        # (pose, stamp of the ground truth it is, None for the static pose): one tuple, so the
+        # timer never pairs a pose with another pose's stamp
+        self._truth = None if truth_topic else (static, None)
         self._publisher = self.create_publisher(PoseStamped, names.OBJECT_POSE, qos.POSE)
         if truth_topic:
             self.guarded_subscription(PoseStamped, truth_topic, self._on_truth, qos.POSE)
@@ -71,15 +73,24 @@ class ObjectTracker(GuardedNode):
 
     def _on_truth(self, msg):
         try:
-            self._truth = self.workspace.object_pose(msg, 'ground-truth pose')
+            truth = self.workspace.object_pose(msg, 'ground-truth pose')
         except InputError as exc:
             self.get_logger().warning(f'ignoring ground-truth pose: {exc}')
+            return
+        self._truth = (truth, msg.header.stamp)
 
     def _publish(self):
-        if self._truth is None:
+        seen = self._truth
+        if seen is None:
             return
-        estimate = noisy_pose(self._truth, self._noise, self._rng)
-        self._publisher.publish(pose_to_msg(estimate, self.get_clock().now().to_msg()))
+        truth, stamp = seen
+        estimate = noisy_pose(truth, self._noise, self._rng)
+        # an estimate is stamped with the time of what it measured, as a camera tracker stamps
+        # with its frame's time: a consumer that moved the object at t waits for a stamp >= t
+        # instead of trusting arrival order, which load reorders
+        if stamp is None or (stamp.sec == 0 and stamp.nanosec == 0):
+            stamp = self.get_clock().now().to_msg()
+        self._publisher.publish(pose_to_msg(estimate, stamp))
 
 
 def main(args=None):
