@@ -153,3 +153,11 @@ def test_bad_input_writes_nothing(tmp_path):
             writer.write_try(record)
     assert read_tries(tmp_path / 'b') == []
     assert not list((tmp_path / 'b').glob('*.mcap'))
+
+
+def test_custom_data_says_which_backend_executed_the_tries(tmp_path):
+    with BagWriter(tmp_path / 'b', custom_data={'graspq_backend': 'ros'}) as writer:
+        writer.write_try(sample_try(0))
+    info = yaml.safe_load((tmp_path / 'b' / 'metadata.yaml').read_text())
+    custom = info['rosbag2_bagfile_information']['custom_data']
+    assert custom == {'graspq_backend': 'ros', 'graspq_tries': '1'}

@@ -4,6 +4,7 @@ import pytest
 
 from graspq_core.execution.handmade import top_down_candidate, upright_orientation
 from graspq_core.execution.protocol import REASONS, lift_height, run_try
+from graspq_core.execution.sim_robot import SimRobot
 from graspq_core.metrics import METRIC_NAMES
 from graspq_core.types import PROTOCOL_STEPS
 
@@ -166,7 +167,7 @@ def test_reason_codes_are_documented_with_their_score():
         assert score in ('SUCCESS', 'FAIL', 'UNKNOWN') and meaning
     for code in ('ok', 'ik_failed', 'table_collision', 'collision_on_approach',
                  'object_moved_before_close', 'no_contact_on_close', 'slipped_on_lift',
-                 'dropped_on_hold'):
+                 'dropped_on_hold', 'robot_timeout', 'motion_refused'):
         assert code in REASONS
 
 
@@ -200,3 +201,42 @@ def test_stalled_fingers_keep_squeezing(power):
     pushing = info['driving'] & (info['targets'] > mh.positions() + 0.5 * mh.lag_tol)
     assert pushing.any()
     assert np.all(torques[pushing] > 0.8 * info['forces'][pushing])
+
+
+class _FaultyRobot:
+    """The simulated robot whose feedback stops at the first straight-line motion after ``after``
+    (a real robot's driver dying mid-try)."""
+
+    def __new__(cls, scene, after):
+        from graspq_core.execution.robot import RobotFault
+
+        class Faulty(SimRobot):
+            halted = 0
+            lines = 0
+
+            def move_line(self, *args, **kwargs):
+                self.lines += 1
+                if self.lines > after:
+                    raise RobotFault('robot_timeout', 'no joint states for 0.5 s')
+                return super().move_line(*args, **kwargs)
+
+            def halt(self):
+                self.halted += 1
+                self.world.mhand.reset(self.world.mhand.lower)
+
+        return Faulty(scene.world, scene.kin)
+
+
+@pytest.mark.parametrize('after, step', [(0, 'APPROACH'), (1, 'LIFT')])
+def test_a_robot_fault_ends_the_try_not_valid_after_a_halt(power, after, step):
+    from graspq_core.execution.protocol import run_protocol
+    scene, cand, orientation = power
+    robot = _FaultyRobot(scene, after)
+    result = run_protocol(robot, cand, orientation, np.random.default_rng(0))
+    record = result.record
+    assert (record.score, record.reason, record.last_step) == ('UNKNOWN', 'robot_timeout', step)
+    assert robot.halted == 1 and result.steps[-1] == step and 'no joint states' in result.fault
+    # the next try on the same scene runs through
+    again = run_protocol(SimRobot(scene.world, scene.kin), cand, orientation,
+                         np.random.default_rng(0))
+    assert again.record.score == 'SUCCESS'

@@ -63,13 +63,16 @@ class BagWriter:
     static_transforms : list of (parent, child, Pose), written to /tf_static at each file's start
         (e.g. the table or the arm base in ``world``)
     append : bool, continue an existing bag (a resumed campaign)
+    custom_data : dict str -> str or None, written to ``custom_data`` of ``metadata.yaml`` (e.g.
+        ``graspq_backend``: which robot backend executed the tries)
 
     Use as a context manager, or call :meth:`open` and :meth:`close`.
     """
 
     def __init__(self, path, tries_per_file=50, max_file_bytes=64 * 2**20,
-                 static_transforms=(), append=False):
+                 static_transforms=(), append=False, custom_data=None):
         self.path = Path(path)
+        self.custom_data = {str(k): str(v) for k, v in (custom_data or {}).items()}
         self.tries_per_file = tries_per_file
         self.max_file_bytes = max_file_bytes
         self.static_transforms = list(static_transforms)
@@ -244,7 +247,8 @@ class BagWriter:
                 counts[topic] = counts.get(topic, 0) + n
         files = self._files + [e for e, _, _ in self._pending]
         document = meta.compose(files, self._topics, counts,
-                                custom_data={'graspq_tries': str(self._appended_tries
+                                custom_data={**self.custom_data,
+                                             'graspq_tries': str(self._appended_tries
                                                                  + self.tries_written)})
         meta.write_metadata(self.path, document)
 

@@ -12,6 +12,21 @@ approach). Times are seconds of the robot's clock (simulated seconds in simulati
 
 from abc import ABC, abstractmethod
 
+from graspq_core.errors import GraspqError
+
+
+class RobotFault(GraspqError):
+    """The robot cannot go on with this try: feedback stopped, a motion timed out or was refused.
+
+    The protocol ends the try Not valid with :attr:`reason` (a code of
+    :data:`graspq_core.execution.protocol.REASONS`) after :meth:`Robot.halt`; the robot serves the
+    next try as soon as it reports again.
+    """
+
+    def __init__(self, reason, message):
+        super().__init__(message)
+        self.reason = reason
+
 
 class Robot(ABC):
     """An arm with a hand, a table and one object to grasp.
@@ -91,6 +106,10 @@ class Robot(ABC):
     def touches(self, what, distance=0.0, hand_only=False):
         """True when the hand (and, unless ``hand_only``, the arm) is within ``distance`` m of
         ``what`` ('object' or 'table')."""
+
+    def halt(self):
+        """Stop the arm where it is and open the hand, after a :class:`RobotFault`; must not
+        raise or wait for feedback. The simulation never faults: nothing to do."""
 
     def push_object(self, force):
         """Apply ``force`` ((3,) float, N, world frame) to the object's centre of mass until the

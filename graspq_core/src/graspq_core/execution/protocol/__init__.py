@@ -14,6 +14,7 @@ from graspq_core import constants
 from graspq_core.execution.feasibility import feasible
 from graspq_core.execution.protocol import steps
 from graspq_core.execution.protocol.reasons import REASONS
+from graspq_core.execution.robot import RobotFault
 from graspq_core.execution.protocol.state import TryResult, TryState
 from graspq_core.execution.protocol.steps import lift_height
 from graspq_core.execution.sim_robot import SimRobot
@@ -134,8 +135,17 @@ def _run(robot, state, on_step, cancel, estimate_pose, stream, after_close=None)
 
     for name, step in SCORED_STEPS:
         enter(name)
-        reason = step(robot, state, estimate_pose) if name == 'ESTIMATE_POSE' else \
-            step(robot, state)
+        try:
+            reason = step(robot, state, estimate_pose) if name == 'ESTIMATE_POSE' else \
+                step(robot, state)
+        except RobotFault as fault:
+            # a robot that stopped reporting cannot be trusted to place the object: stop the
+            # arm, open the hand, and score nothing
+            robot.halt()
+            state.holding = False
+            finished = finish(fault.reason, name)
+            finished.fault = str(fault)
+            return finished
         if reason is not None:
             if state.holding:  # failed with the object in the hand: let it go
                 state.decided = True
@@ -159,9 +169,16 @@ def _run(robot, state, on_step, cancel, estimate_pose, stream, after_close=None)
             if state.decided:
                 return result(True)
             return finish('cancelled', state.steps[-1], cancelled=True)
-    steps.release(robot, state, enter, place=True)
-    if cancel is not None and cancel():
-        return result(True)
-    enter('RETURN')
-    steps.return_home(robot, state)
+    try:
+        steps.release(robot, state, enter, place=True)
+        if cancel is not None and cancel():
+            return result(True)
+        enter('RETURN')
+        steps.return_home(robot, state)
+    except RobotFault as fault:
+        # the score was decided at HOLD; only putting the object down failed
+        robot.halt()
+        finished = result()
+        finished.fault = str(fault)
+        return finished
     return finish('ok', 'RETURN')

@@ -22,4 +22,9 @@ REASONS = {
                                      "goal's threshold: released instead of lifted (step 5)"),
     'cancelled': ('UNKNOWN', 'the try was cancelled before its score was known'),
     'no_pose_estimate': ('UNKNOWN', 'no object pose estimate arrived from the tracker (step 2)'),
+    'robot_timeout': ('UNKNOWN', 'the robot stopped reporting (joint states or the tracked pose '
+                                 'missing for longer than the timeout) or a motion did not '
+                                 'arrive in time: the arm was stopped and the hand opened'),
+    'motion_refused': ('UNKNOWN', 'a motion was refused: over the joint velocity limits, '
+                                  'outside the workspace box, or rejected by the robot'),
 }

@@ -18,6 +18,8 @@ class TryResult:
     stream : dict or None, the time series of the try (the fields of
         :class:`graspq_core.bags.TryStream`: tracked_poses, true_object_poses, hand_poses,
         joint_states), sampled at ``protocol.record_rate``
+    fault : str, what the robot reported when a :class:`~graspq_core.execution.robot.RobotFault`
+        ended the try ('' otherwise)
     """
 
     record: ExperimentalGrasp
@@ -25,6 +27,7 @@ class TryResult:
     steps: list
     cancelled: bool = False
     stream: dict = None
+    fault: str = ''
 
 
 @dataclass
