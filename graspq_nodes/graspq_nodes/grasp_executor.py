@@ -1,7 +1,12 @@
-"""grasp_executor: action execute_grasp, the ten-step lift protocol in pybullet (names relative to
-the node's namespace, /graspq by default).
+"""grasp_executor: action execute_grasp, the ten-step lift protocol (names relative to the node's
+namespace, /graspq by default).
 
-Design: this node owns the simulation (arm, hand, table, free object). It publishes the object's
+Backends (parameter ``backend``): ``sim`` (the default) simulates the robot in this node; ``ros``
+drives an arm and hand through their controllers' topics and watches them through /joint_states
+and the tracked pose (:mod:`graspq_nodes.ros_robot`; a real robot, or ``sim_driver``). The bag's
+metadata says which (``custom_data: graspq_backend``).
+
+Design of ``sim``: this node owns the simulation (arm, hand, table, free object). It publishes the object's
 ground-truth pose on sim/object_pose_true; the object_tracker adds tracking noise and publishes
 object_pose, and step 2 of each try plans with the first tracked pose that arrives after the step
 began (no pose within ``pose_timeout`` makes the try Not valid). Feedback is sent at each protocol
@@ -67,6 +72,18 @@ class GraspExecutor(GuardedNode):
                        "post-closure model directory in data_dirs ('' = the shipped one, 'none' "
                        '= no post-closure prediction)', **ro)
         self._post_closure = self._load_post_closure(post)
+        self._backend = declare(self, 'backend', 'sim',
+                                "'sim': this node simulates the robot (the default); 'ros': it "
+                                'drives a robot through its controllers (a real one, or '
+                                'sim_driver)', **ro)
+        if self._backend not in ('sim', 'ros'):
+            raise InputError(f"backend must be 'sim' or 'ros', not {self._backend!r}")
+        self._urdf = declare(self, 'robot_description', '',
+                             "ros backend: the arm + hand URDF file for IK and the collision "
+                             "checks ('' = graspq's KUKA iiwa with the hand)", **ro)
+        from graspq_nodes.ros_robot import declare_settings
+        self._ros_settings = declare_settings(self)
+        self._robot = None        # RosRobot of the current scene (ros backend)
         if not 0 < rate <= 1000 or not 0 < self._pose_timeout <= 60:
             raise InputError('publish_rate_hz must be in (0, 1000] and pose_timeout in (0, 60]')
         if not 0 <= self._orientation <= 100 or not 0 <= self._seed <= check.MAX_SEED:
@@ -89,7 +106,9 @@ class GraspExecutor(GuardedNode):
                                   callback_group=topics)
         self.guarded_subscription(GraspCandidateArray, names.CANDIDATES, self._on_candidates,
                                   qos.LATCHED, callback_group=topics)
-        self.guarded_timer(1.0 / rate, self._publish_truth, callback_group=topics)
+        self._topics = topics
+        if self._backend == 'sim':   # with a robot, its driver publishes what it knows
+            self.guarded_timer(1.0 / rate, self._publish_truth, callback_group=topics)
         # Build the default scene now so the ground-truth pose (hence the tracked pose the ranker
         # plans with) is the real resting pose from the start.
         self._world(self._default_object, self._default_hand, 'light')
@@ -165,19 +184,34 @@ class GraspExecutor(GuardedNode):
         if self._sim is None or self._sim[0] != key:
             from graspq_core.hands import load_hand
             obj = self._load_object(object_id, variant)
-            world = World.create(obj, load_hand(self.policy.hand(hand)))
+            # a real arm has its own positioning error: the ros backend adds none
+            config = {'arm': {'noise_position': 0.0, 'noise_orientation': 0.0}} \
+                if self._backend == 'ros' else None
+            world = World.create(obj, load_hand(self.policy.hand(hand)), config)
+            robot = None
             try:
-                sim = (key, world, ArmKinematics(world.urdf_path, world.cfg.arm))
+                urdf = self._urdf if self._backend == 'ros' and self._urdf else world.urdf_path
+                sim = (key, world, ArmKinematics(urdf, world.cfg.arm))
                 truth = cv_pose(world.resting_pose(self._orientation))
+                if self._backend == 'ros':
+                    from graspq_nodes.ros_robot import RosRobot
+                    robot = RosRobot(self, world, sim[2], self._ros_settings, self._topics,
+                                     self.stopping.is_set)
             except BaseException:
                 world.close()
                 raise
             old, self._sim, self._truth = self._sim, sim, truth
+            old_robot, self._robot = self._robot, robot
+            if old_robot is not None:
+                old_robot.close()
             if old is not None:
                 old[1].close()
         return self._sim[1], self._sim[2]
 
     def _drop_world(self):
+        if self._robot is not None:
+            self._robot.close()
+            self._robot = None
         if self._sim is not None:
             try:
                 self._sim[1].close()
@@ -191,7 +225,7 @@ class GraspExecutor(GuardedNode):
             name = time.strftime('graspq_%Y%m%d_%H%M%S')
             self.bag_path = os.path.abspath(os.path.join(self._bag_dir, name))
             os.makedirs(self._bag_dir, exist_ok=True)
-            self._writer = BagWriter(self.bag_path)
+            self._writer = BagWriter(self.bag_path, custom_data={'graspq_backend': self._backend})
             self._writer.open()
         return self._writer
 
@@ -239,6 +273,12 @@ class GraspExecutor(GuardedNode):
                              "(post_closure_model is 'none')")
         object_id = candidate.object_id or self._default_object
         hand = candidate.hand or self._default_hand
+        if self._backend == 'ros' and (object_id, hand) != (self._default_object,
+                                                            self._default_hand):
+            raise InputError(f'the ros backend executes on the robot as it is: object '
+                             f'{self._default_object!r} and hand {self._default_hand!r} (the '
+                             f'object_id and hand parameters), not {object_id[:40]!r} / '
+                             f'{hand[:40]!r}')
         with self._sim_lock:
             world, kin = self._world(object_id, hand, variant)
         unknown = set(candidate.preshape) - set(world.hand.joint_names)
@@ -260,7 +300,7 @@ class GraspExecutor(GuardedNode):
 
     def _execute_goal(self, handle):
         from graspq_core.execution.clusters import run_cluster
-        from graspq_core.execution.protocol import run_try
+        from graspq_core.execution.protocol import run_protocol, run_try
         from graspq_core.labels import label
         result = ExecuteGrasp.Result()
         try:
@@ -297,17 +337,26 @@ class GraspExecutor(GuardedNode):
             # the same candidate may be executed by several goals: try ids stay unique
             ids = {'cluster_id': cluster_id, 'group_id': candidate.id,
                    'try_id': f'{cluster_id}/g{goal_tag}/t{try_index}'}
-            tried = run_try(world, kin, candidate, orientation_id=self._orientation,
-                            rng=self._rng, try_index=try_index, ids=ids, on_step=on_step,
-                            cancel=lambda: handle.is_cancel_requested or self.stopping.is_set(),
-                            estimate_pose=self._estimate_pose, after_close=gate)
+            cancel = lambda: handle.is_cancel_requested or self.stopping.is_set()  # noqa: E731
+            if self._robot is not None:
+                tried = run_protocol(self._robot, candidate, self._orientation, self._rng,
+                                     try_index, ids, on_step, cancel, after_close=gate)
+            else:
+                tried = run_try(world, kin, candidate, orientation_id=self._orientation,
+                                rng=self._rng, try_index=try_index, ids=ids, on_step=on_step,
+                                cancel=cancel, estimate_pose=self._estimate_pose,
+                                after_close=gate)
+            if tried.fault:
+                self.get_logger().warning(f'try {try_index + 1}: {tried.record.reason}: '
+                                          f'{tried.fault}')
             if not tried.cancelled:
                 predictions.append(predicted())
                 writer.write_try(tried.record, tried.stream)
                 self._exp_pub.publish(cv.experimental_grasp_to_msg(
                     tried.record, self.get_clock().now().to_msg()))
                 done.append(tried.record)
-            self._truth = cv_pose(world.object_pose())
+            if self._robot is None:
+                self._truth = cv_pose(world.object_pose())
             return tried
 
         failure = None

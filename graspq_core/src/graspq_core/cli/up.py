@@ -23,7 +23,7 @@ from graspq_core.errors import InputError
 
 SUITE = ('object_tracker', 'candidate_generator', 'metric_evaluator', 'success_predictor',
          'grasp_ranker', 'grasp_executor')
-NODES = SUITE + ('bag_replayer',)
+NODES = SUITE + ('bag_replayer', 'sim_driver')
 DEFAULT_NAMESPACE = '/graspq'
 _PR_SET_PDEATHSIG = 1
 
@@ -212,7 +212,19 @@ def _run(args):
         raise InputError(f'unknown node {unknown[0]}; the suite is {", ".join(SUITE)}')
     if args.max_restarts < 0:
         raise InputError('--max-restarts must be >= 0')
-    extra = [a for p in args.param for a in ('-p', p)]
+    extra = []
+    if args.backend == 'ros':
+        # the executor drives sim_driver through the controller topics; the driver simulates
+        # the executor's object and hand (the user's -p come after these and win)
+        if 'sim_driver' not in nodes:
+            nodes.append('sim_driver')
+        extra += ['-p', 'grasp_executor:backend:=ros',
+                  '-p', 'grasp_executor:place_service:=sim_driver/place_object']
+        for p in args.param:
+            for name in ('object_id', 'hand', 'orientation_id'):
+                if p.startswith(f'grasp_executor:{name}:='):
+                    extra += ['-p', 'sim_driver:' + p.split(':', 1)[1]]
+    extra += [a for p in args.param for a in ('-p', p)]
     if args.data_dir:
         dirs = [os.path.abspath(d) for d in args.data_dir]
         missing = [d for d in dirs if not os.path.isdir(d)]
@@ -259,6 +271,10 @@ def register(subparsers):
     parser.add_argument('--log-dir', help='write each node\'s output to DIR/<node>.log')
     parser.add_argument('-p', '--param', action='append', default=[], metavar='NODE:NAME:=VALUE',
                         help='override a parameter, e.g. success_predictor:model:=/path/model')
+    parser.add_argument('--backend', choices=('sim', 'ros'), default='sim',
+                        help="the executor's robot: 'sim' (simulated in the executor, the "
+                             "default) or 'ros' (driven through controller topics; starts "
+                             'sim_driver, graspq\'s pybullet robot behind those topics)')
     parser.add_argument('--grace', type=float, default=10.0, help='seconds to wait on Ctrl-C')
     parser.add_argument('--max-restarts', type=int, default=3,
                         help='restarts per node before the suite stops (default 3)')

@@ -1,0 +1,568 @@
+"""The ``ros`` robot backend: the lift protocol on an arm and hand driven through their controllers.
+
+:class:`RosRobot` is the :class:`graspq_core.execution.robot.Robot` interface over the topics that
+ros2_control's standard controllers expose, so the ten steps run unchanged on a real robot (or on
+``sim_driver``, graspq's pybullet world behind the same topics):
+
+* arm: ``trajectory_msgs/JointTrajectory`` on the joint_trajectory_controller's command topic;
+  arrival judged from ``sensor_msgs/JointState`` within ``joint_tolerance`` and the planned
+  duration + ``motion_timeout``;
+* hand: ``JointTrajectory`` position targets (``effort`` = the closing rule's torque limit per
+  joint) or ``std_msgs/Float64MultiArray`` for a forward command controller. The closing rule
+  is graspq's own (:func:`graspq_core.closure.close_hand`), fed with the measured joint positions
+  at the joint-state rate: a joint stops when it lags its target (it is blocked);
+* object: the tracked pose (``object_pose``); the hold is judged from it;
+* kinematics and collision checks: the arm + hand URDF (``robot_description``) and graspq's
+  model of the hand and object in a private pybullet world (the *shadow*), set to the measured
+  joints and the tracked pose whenever the protocol asks where things are or what touches what.
+  Contacts of the executed grasp are read there: a real hand reports joints, not contacts.
+
+The robot's clock is the stamp of its latest joint state. Safety: trajectories over the URDF's
+velocity limits or taking the hand base out of ``hand_workspace_min/max`` are not sent
+(``motion_refused``); no joint state for ``feedback_timeout`` s, a stale tracked pose, or a
+motion that does not arrive raise :class:`~graspq_core.execution.robot.RobotFault`
+(``robot_timeout``): the protocol stops the arm where it is, opens the hand, and ends the try Not
+valid. Not here: control_msgs' FollowJointTrajectory action (the package is not in the wheels
+this project installs), tf.
+"""
+
+from dataclasses import dataclass
+import threading
+
+from geometry_msgs.msg import PoseStamped
+import numpy as np
+from rclpy.duration import Duration
+from rclpy.time import Time
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import Trigger
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+from graspq_core.closure import ClosureSettings, read_grasp
+from graspq_core.closure.drive import close_hand, keep_squeezing
+from graspq_core.errors import InputError
+from graspq_core.execution.feasibility import feasible
+from graspq_core.execution.robot import Robot, RobotFault
+from graspq_core.simulation.mount import ARM_JOINTS
+from graspq_core.types import Pose
+from graspq_nodes import names
+
+#: s a free-space move takes at least (a zero-length trajectory is refused by controllers)
+MIN_MOVE = 0.2
+#: s the hand is left to follow the arm after a free-space move
+AFTER_MOVE = 0.1
+
+
+@dataclass
+class RosRobotSettings:
+    """The interfaces and limits of the ``ros`` backend (executor parameters of the same names).
+
+    joint_states_topic, arm_command_topic, hand_command_topic, hand_forward_topic : str
+    hand_command : 'trajectory' (JointTrajectory, efforts = torque limits) or 'forward'
+        (Float64MultiArray of positions, the hand's own torque limits)
+    place_service : str, std_srvs/Trigger that puts the object in its resting pose before a
+        try (``sim_driver``'s ``place_object``; '' on a real robot: an operator places it)
+    feedback_timeout : float, s of wall time without a joint state that ends the try
+    motion_timeout : float, s of the robot's clock a motion may take beyond its planned duration
+    pose_timeout : float, s: a tracked pose older than this (robot clock) is lost tracking
+    joint_tolerance : float, rad: a joint within this of its goal has arrived
+    velocity_scale : float in (0, 1], share of the URDF velocity limits free-space moves use
+    hand_workspace_min, hand_workspace_max : (3,) float, m, world box the hand base stays in
+    """
+
+    joint_states_topic: str = '/joint_states'
+    arm_command_topic: str = '/arm_controller/joint_trajectory'
+    hand_command_topic: str = '/hand_controller/joint_trajectory'
+    hand_forward_topic: str = '/hand_controller/commands'
+    hand_command: str = 'trajectory'
+    place_service: str = ''
+    feedback_timeout: float = 1.0
+    motion_timeout: float = 3.0
+    pose_timeout: float = 1.0
+    joint_tolerance: float = 0.01
+    velocity_scale: float = 0.5
+    hand_workspace_min: tuple = (-1.5, -1.5, 0.0)
+    hand_workspace_max: tuple = (1.5, 1.5, 2.0)
+
+    def validate(self):
+        if self.hand_command not in ('trajectory', 'forward'):
+            raise InputError(f"hand_command must be 'trajectory' or 'forward', not "
+                             f'{self.hand_command!r}')
+        for name in ('feedback_timeout', 'motion_timeout', 'pose_timeout', 'joint_tolerance'):
+            value = float(getattr(self, name))
+            if not np.isfinite(value) or not 0 < value <= 600:
+                raise InputError(f'{name} must be in (0, 600], got {value}')
+        if not 0 < float(self.velocity_scale) <= 1:
+            raise InputError(f'velocity_scale must be in (0, 1], got {self.velocity_scale}')
+        low, high = np.asarray(self.hand_workspace_min, float), \
+            np.asarray(self.hand_workspace_max, float)
+        if low.shape != (3,) or high.shape != (3,) or not (low < high).all():
+            raise InputError('hand_workspace_min / max must be 3 numbers each, min < max')
+        for name in ('joint_states_topic', 'arm_command_topic'):
+            if not getattr(self, name):
+                raise InputError(f'{name} is empty')
+        return self
+
+
+@dataclass
+class _JointSample:
+    t: float              # s, the stamp
+    arm: np.ndarray       # (7,) rad
+    hand: np.ndarray      # (n,) rad
+    count: int            # joint states received so far
+
+
+class RosRobot(Robot):
+    """The arm and hand behind ROS controller topics, seen through joint states and a tracker.
+
+    Parameters
+    ----------
+    node : rclpy Node (multi-threaded executor: the subscriptions are served while a try runs)
+    shadow : graspq_core.simulation.world.World of the object and hand (never stepped)
+    kin : ArmKinematics of the robot's URDF
+    settings : RosRobotSettings
+    callback_group : for the subscriptions (reentrant)
+    stopping : callable() -> bool, True when the node is shutting down
+    """
+
+    backend = 'ros'
+
+    def __init__(self, node, shadow, kin, settings, callback_group=None, stopping=None):
+        self.node, self.shadow, self.kin = node, shadow, kin
+        self.settings = settings.validate()
+        self._stopping = stopping or (lambda: False)
+        self.arm_names = tuple(ARM_JOINTS)
+        self._cond = threading.Condition()
+        self._joint = None
+        self._count = 0
+        self._tracked = None       # (stamp s, (4, 4))
+        self._stream = None
+        self._commanded = None     # (7,) the arm's last commanded goal
+        self._q_open = None
+        self._missing_names = None
+        self._vmax = _velocity_limits(kin)
+        self._subs = [
+            node.create_subscription(JointState, settings.joint_states_topic, self._on_joints,
+                                     50, callback_group=callback_group),
+            node.create_subscription(PoseStamped, names.OBJECT_POSE, self._on_tracked, 10,
+                                     callback_group=callback_group)]
+        self._arm_pub = node.create_publisher(JointTrajectory, settings.arm_command_topic, 10)
+        if settings.hand_command == 'trajectory':
+            self._hand_pub = node.create_publisher(JointTrajectory, settings.hand_command_topic, 10)
+        else:
+            self._hand_pub = node.create_publisher(Float64MultiArray, settings.hand_forward_topic,
+                                                   10)
+        self._place = node.create_client(Trigger, settings.place_service,
+                                         callback_group=callback_group) \
+            if settings.place_service else None
+
+    def close(self):
+        """Destroy the subscriptions, publishers and client (the node lives on)."""
+        for sub in self._subs:
+            self.node.destroy_subscription(sub)
+        self.node.destroy_publisher(self._arm_pub)
+        self.node.destroy_publisher(self._hand_pub)
+        if self._place is not None:
+            self.node.destroy_client(self._place)
+        self._subs = []
+
+    @property
+    def cfg(self):
+        return self.shadow.cfg
+
+    @property
+    def obj(self):
+        return self.shadow.obj
+
+    @property
+    def hand(self):
+        return self.shadow.hand
+
+    @property
+    def joint_names(self):
+        return tuple(self.shadow.mhand.names)
+
+    # -- feedback --------------------------------------------------------------------------
+    def _on_joints(self, msg):
+        index = {n: i for i, n in enumerate(msg.name)}
+        wanted = self.arm_names + self.joint_names
+        missing = [n for n in wanted if n not in index]
+        if missing or len(msg.position) != len(msg.name):
+            self._missing_names = missing or ['(positions do not match names)']
+            return
+        position = np.asarray(msg.position, float)
+        arm = position[[index[n] for n in self.arm_names]]
+        hand = position[[index[n] for n in self.joint_names]]
+        if not (np.isfinite(arm).all() and np.isfinite(hand).all()):
+            return
+        t = Time.from_msg(msg.header.stamp).nanoseconds * 1e-9
+        with self._cond:
+            self._count += 1
+            self._joint = _JointSample(t, arm, hand, self._count)
+            stream = self._stream
+            if stream is not None and t >= stream['next']:
+                stream['next'] = t + stream['period']
+                stream['samples'].append((t, arm, hand, self._tracked))
+            self._cond.notify_all()
+
+    def _on_tracked(self, msg):
+        if msg.header.frame_id != 'world':
+            return
+        pose = Pose(np.array([msg.pose.position.x, msg.pose.position.y, msg.pose.position.z]),
+                    np.array([msg.pose.orientation.x, msg.pose.orientation.y,
+                              msg.pose.orientation.z, msg.pose.orientation.w]), 'world')
+        if not np.isfinite(pose.position).all():
+            return
+        with self._cond:
+            self._tracked = (Time.from_msg(msg.header.stamp).nanoseconds * 1e-9, pose.matrix())
+            self._cond.notify_all()
+
+    def _await(self, done, deadline=None, what='the motion'):
+        """Block until ``done(sample)`` holds for a new joint state; RobotFault when joint states
+        stop for ``feedback_timeout`` s or the robot's clock passes ``deadline``."""
+        timeout = float(self.settings.feedback_timeout)
+        with self._cond:
+            seen = -1
+            while True:
+                sample = self._joint
+                if sample is not None and sample.count != seen:
+                    if done(sample):
+                        return sample
+                    if deadline is not None and sample.t > deadline:
+                        raise RobotFault('robot_timeout', f'{what} did not complete by its '
+                                         f'deadline ({self.settings.motion_timeout:g} s late)')
+                    seen = sample.count
+                fresh = self._cond.wait_for(
+                    lambda: self._stopping() or (self._joint is not None
+                                                 and self._joint.count != seen), timeout)
+                if self._stopping():
+                    raise RobotFault('robot_timeout', 'the node is shutting down')
+                if not fresh:
+                    names = self._missing_names
+                    extra = f' (joint states lack {", ".join(names[:3])})' if names else ''
+                    raise RobotFault('robot_timeout', f'no joint states on '
+                                     f'{self.settings.joint_states_topic} for {timeout:g} s{extra}')
+
+    def _latest(self):
+        sample = self._joint
+        return sample if sample is not None else self._await(lambda s: True, what='feedback')
+
+    # -- time ------------------------------------------------------------------------------
+    @property
+    def clock(self):
+        return self._latest().t
+
+    def wait(self, seconds):
+        end = self.clock + float(seconds)
+        self._await(lambda s: s.t >= end - 1e-9, what='waiting')
+
+    # -- the scene -------------------------------------------------------------------------
+    def expected_object_pose(self, orientation_id):
+        return self.shadow.resting_pose(orientation_id)
+
+    def start_try(self, orientation_id, q_open):
+        self._q_open = np.asarray(q_open, float)
+        self.move_joints(np.asarray(self.cfg.arm.initial_joints, float))
+        self.set_hand(q_open)
+        if self._place is not None:
+            self._call_place()
+        self.wait(float(self.cfg.protocol.settle_time))
+        pose = self._fresh_pose(self.clock)
+        if pose is None:
+            raise RobotFault('no_pose_estimate', 'no tracked pose of the object after it was '
+                             f'placed ({self.settings.pose_timeout:g} s)')
+        return pose
+
+    def _call_place(self):
+        wait = float(self.settings.motion_timeout) + float(self.settings.feedback_timeout)
+        if not self._place.wait_for_service(timeout_sec=wait):
+            raise RobotFault('robot_timeout', f'{self.settings.place_service} is not available')
+        done = threading.Event()
+        future = self._place.call_async(Trigger.Request())
+        future.add_done_callback(lambda f: done.set())
+        if not done.wait(wait + 10.0) or future.result() is None:
+            future.cancel()
+            raise RobotFault('robot_timeout', f'{self.settings.place_service} did not answer')
+        if not future.result().success:
+            raise RobotFault('motion_refused', f'{self.settings.place_service}: '
+                             f'{future.result().message[:120]}')
+
+    def _fresh_pose(self, after):
+        """The first tracked pose stamped at or after ``after`` (robot clock), or None."""
+        with self._cond:
+            ok = self._cond.wait_for(
+                lambda: self._stopping() or (self._tracked is not None
+                                             and self._tracked[0] >= after - 1e-9),
+                float(self.settings.pose_timeout) + float(self.settings.feedback_timeout))
+            return self._tracked[1].copy() if ok and not self._stopping() else None
+
+    def object_pose(self):
+        tracked = self._tracked
+        now = self.clock
+        if tracked is None or now - tracked[0] > float(self.settings.pose_timeout):
+            age = 'none' if tracked is None else f'{now - tracked[0]:.2f} s old'
+            raise RobotFault('robot_timeout', f'tracking lost: the latest object pose is {age}')
+        return tracked[1].copy()
+
+    def estimate_object_pose(self, true_pose, rng):
+        return self._fresh_pose(self.clock)
+
+    # -- arm -------------------------------------------------------------------------------
+    def check_feasible(self, grasp, preshape, lift=0.0):
+        self._sync_shadow()
+        return feasible(self.shadow, self.kin, grasp, preshape, lift=lift)
+
+    def move_joints(self, q):
+        q = np.asarray(q, float)
+        now = self._latest()
+        duration = max(float(np.max(np.abs(q - now.arm) / (self.settings.velocity_scale
+                                                            * self._vmax))), MIN_MOVE)
+        self._follow([q], [duration], 'the free-space move')
+        self.wait(AFTER_MOVE)
+
+    def move_line(self, start, goal, duration, watch=None, seed=None):
+        """As :meth:`Robot.move_line`, timed by ``duration`` (s); the IK starts from ``seed``
+        (7,) (default: the measured joints). ``watch(i)`` is called at every joint state."""
+        seed = self._latest().arm if seed is None else np.asarray(seed, float)
+        waypoints, ok = self.kin.line(start, goal, seed, float(self.cfg.arm.waypoint_spacing))
+        waypoints = np.atleast_2d(waypoints)
+        times = (np.arange(len(waypoints)) + 1) / len(waypoints) * max(float(duration), MIN_MOVE)
+        self._follow(list(waypoints), list(times), 'the straight-line move', watch)
+        return ok
+
+    def _follow(self, points, times, what, watch=None):
+        start = self._latest()
+        self._check_motion(start.arm, points, times)
+        msg = JointTrajectory(joint_names=list(self.arm_names))
+        for q, t in zip(points, times):
+            msg.points.append(JointTrajectoryPoint(
+                positions=[float(v) for v in q],
+                time_from_start=Duration(seconds=float(t)).to_msg()))
+        goal = np.asarray(points[-1], float)
+        self._commanded = goal
+        self._arm_pub.publish(msg)
+        end = start.t + float(times[-1])
+        deadline = end + float(self.settings.motion_timeout)
+        tol = float(self.settings.joint_tolerance)
+        if watch is None:
+            self._await(lambda s: s.t >= end and np.all(np.abs(s.arm - goal) <= tol), deadline,
+                        what)
+            return
+        i = 0
+        while True:
+            sample = self._await(lambda s, c=self._count: s.count > c, deadline, what)
+            if sample.t >= end and np.all(np.abs(sample.arm - goal) <= tol):
+                return
+            watch(4 * i)   # the steps call their checks on every 4th index
+            i += 1
+
+    def _check_motion(self, q0, points, times):
+        previous, t_prev = np.asarray(q0, float), 0.0
+        for q, t in zip(points, times):
+            q = np.asarray(q, float)
+            if (q < self.kin.arm_lower - 1e-6).any() or (q > self.kin.arm_upper + 1e-6).any():
+                raise RobotFault('motion_refused', 'a waypoint is outside the joint limits')
+            speed = np.abs(q - previous) / max(t - t_prev, 1e-6)
+            if (speed > self._vmax * 1.001).any():
+                j = int(np.argmax(speed / self._vmax))
+                raise RobotFault('motion_refused', f'{self.arm_names[j]} would move at '
+                                 f'{speed[j]:.2f} rad/s, over its limit {self._vmax[j]:.2f}')
+            p = self.kin.fk(q)[:3, 3]
+            if (p < np.asarray(self.settings.hand_workspace_min)).any() or \
+                    (p > np.asarray(self.settings.hand_workspace_max)).any():
+                raise RobotFault('motion_refused', f'the hand base would leave the workspace '
+                                 f'box at {np.round(p, 3).tolist()}')
+            previous, t_prev = q, t
+
+    def hand_pose(self):
+        return self.kin.fk(self._latest().arm)
+
+    def hand_target(self):
+        q = self._commanded if self._commanded is not None else self._latest().arm
+        return self.kin.fk(q)
+
+    def arm_joints(self):
+        return self._latest().arm.copy()
+
+    def touches(self, what, distance=0.0, hand_only=False):
+        self._sync_shadow()
+        body = {'object': self.shadow.object_body, 'table': self.shadow.table}[what]
+        return self.shadow.robot_touches(body, distance, hand_only)
+
+    def _sync_shadow(self, world_from_object=None):
+        """The shadow world as the robot is now: measured joints, the tracked object pose."""
+        sample = self._latest()
+        self.shadow.set_arm(sample.arm, teleport_hand=True)
+        self.shadow.mhand.reset(sample.hand)
+        pose = world_from_object if world_from_object is not None else \
+            (self._tracked[1] if self._tracked is not None else None)
+        if pose is not None:
+            self.shadow.set_object_pose(pose)
+
+    def halt(self):
+        try:
+            sample = self._joint
+            if sample is not None:
+                msg = JointTrajectory(joint_names=list(self.arm_names))
+                msg.points.append(JointTrajectoryPoint(
+                    positions=[float(v) for v in sample.arm],
+                    time_from_start=Duration(seconds=MIN_MOVE).to_msg()))
+                self._arm_pub.publish(msg)
+                self._commanded = sample.arm.copy()
+            q_open = self._q_open if self._q_open is not None else self.shadow.mhand.lower
+            self._command_hand(q_open, np.full(len(q_open), 4.0 * self.shadow.mhand.hold_torque))
+        except Exception:  # noqa: BLE001 - a halt after a fault must not raise
+            pass
+
+    # -- hand ------------------------------------------------------------------------------
+    def open_configuration(self, preshape):
+        return self.shadow.mhand.configuration(preshape)
+
+    def _command_hand(self, targets, forces):
+        names = list(self.joint_names)
+        if self.settings.hand_command == 'forward':
+            self._hand_pub.publish(Float64MultiArray(data=[float(v) for v in targets]))
+            return
+        msg = JointTrajectory(joint_names=names)
+        msg.points.append(JointTrajectoryPoint(positions=[float(v) for v in targets],
+                                               effort=[float(f) for f in forces]))
+        self._hand_pub.publish(msg)
+
+    def set_hand(self, q):
+        q = np.asarray(q, float)
+        self._command_hand(q, np.full(len(q), 4.0 * self.shadow.mhand.hold_torque))
+        end = self.clock + max(float(self.cfg.protocol.open_time), MIN_MOVE)
+        tol = float(self.settings.joint_tolerance)
+        # a hand blocked on its way open is not a fault: the try goes on from where it is
+        self._await(lambda s: s.t >= end or np.all(np.abs(s.hand - q) <= tol), what='the hand')
+
+    def close_hand(self, q_open, max_time):
+        settings = ClosureSettings.from_config(self.cfg)
+        period = self._period()
+        settings.settle_steps = max(int(round(settings.settle_steps * settings.dt / period)), 1)
+        settings.dt = period
+        settings.max_time = float(max_time)
+        remote = _RemoteHand(self)
+        steps, info = close_hand(remote, self._latest().hand, settings)
+        keep_squeezing(remote, info)
+        info['steps'] = steps
+        return info
+
+    def _period(self):
+        """s between joint states (the rate the closing rule runs at), from the next few."""
+        first = self._latest()
+        last = self._await(lambda s: s.count >= first.count + 5, what='feedback')
+        return max((last.t - first.t) / max(last.count - first.count, 1), 1e-4)
+
+    def open_hand(self, q_open, seconds):
+        q_open = np.asarray(q_open, float)
+        self._command_hand(q_open, np.full(len(q_open), 4.0 * self.shadow.mhand.hold_torque))
+        self.wait(seconds)
+
+    def hand_joints(self):
+        return self._latest().hand.copy()
+
+    def grasp_state(self, world_from_object):
+        self._sync_shadow(world_from_object)
+        import pybullet as pb
+        pb.performCollisionDetection(physicsClientId=self.shadow.client)
+        return read_grasp(self.shadow, world_from_object, ClosureSettings.from_config(self.cfg))
+
+    # -- the try's time series -------------------------------------------------------------
+    def start_stream(self, rate, rng):
+        stream = {'tracked_poses': [], 'true_object_poses': [], 'hand_poses': [],
+                  'joint_states': []}
+        with self._cond:
+            self._stream = {'period': 1.0 / float(rate), 'next': -np.inf, 'samples': [],
+                            'out': stream}
+        return stream
+
+    def stop_stream(self):
+        """Turn the samples into the stream's fields: tracked poses as received, hand poses by
+        the URDF's forward kinematics of the measured arm joints, the hand joints. The true
+        object pose is unknown on a real robot: that field stays empty."""
+        with self._cond:
+            recorded, self._stream = self._stream, None
+        if recorded is None:
+            return
+        out = recorded['out']
+        for t, arm, hand, tracked in recorded['samples']:
+            if tracked is not None:
+                out['tracked_poses'].append((t, Pose.from_matrix(tracked[1])))
+            out['hand_poses'].append((t, Pose.from_matrix(self.kin.fk(arm))))
+            out['joint_states'].append((t, self.joint_names, hand))
+
+
+class _RemoteHand:
+    """The hand behind its controller, shaped like the hand body the closing rule drives: the
+    model's constants, commands published, one step = one joint state."""
+
+    def __init__(self, robot):
+        self._robot = robot
+        model = robot.shadow.mhand
+        for name in ('names', 'motors', 'hold_torque', 'speed', 'upper', 'lower', 'lag_tol'):
+            setattr(self, name, getattr(model, name))
+
+    def command(self, targets, forces):
+        self._robot._command_hand(targets, forces)
+
+    def step(self):
+        count = self._robot._latest().count
+        self._robot._await(lambda s: s.count > count, what='closing')
+
+    def positions(self):
+        return self._robot._latest().hand.copy()
+
+
+def _velocity_limits(kin):
+    import pybullet as pb
+    limits = np.array([pb.getJointInfo(kin.body, j, physicsClientId=kin.client)[11]
+                       for j in kin.arm_ids], float)
+    # a URDF without velocity limits: 1 rad/s, a cautious speed for any industrial arm
+    return np.where(limits > 0, limits, 1.0)
+
+
+
+def declare_settings(node):
+    """Declare the ``ros`` backend's parameters on ``node``; returns RosRobotSettings."""
+    from graspq_nodes.spin import declare
+    d = RosRobotSettings()
+    ro = {'read_only': True}
+    values = {
+        'joint_states_topic': declare(node, 'joint_states_topic', d.joint_states_topic,
+                                      'ros backend: sensor_msgs/JointState of arm and hand', **ro),
+        'arm_command_topic': declare(node, 'arm_command_topic', d.arm_command_topic,
+                                     "ros backend: the arm's joint_trajectory_controller command "
+                                     'topic (trajectory_msgs/JointTrajectory)', **ro),
+        'hand_command': declare(node, 'hand_command', d.hand_command,
+                                "ros backend: 'trajectory' (JointTrajectory, effort = torque "
+                                "limit) or 'forward' (Float64MultiArray of positions)", **ro),
+        'hand_command_topic': declare(node, 'hand_command_topic', d.hand_command_topic,
+                                      "ros backend: the hand's JointTrajectory command topic", **ro),
+        'hand_forward_topic': declare(node, 'hand_forward_topic', d.hand_forward_topic,
+                                      "ros backend: the hand's forward command topic", **ro),
+        'place_service': declare(node, 'place_service', d.place_service,
+                                 'ros backend: std_srvs/Trigger that puts the object in its '
+                                 "resting pose before each try ('' = an operator does)", **ro),
+        'feedback_timeout': declare(node, 'feedback_timeout', d.feedback_timeout,
+                                    'ros backend: s without joint states that end a try', **ro),
+        'motion_timeout': declare(node, 'motion_timeout', d.motion_timeout,
+                                  'ros backend: s a motion may take beyond its planned duration',
+                                  **ro),
+        'pose_timeout': declare(node, 'tracking_timeout', d.pose_timeout,
+                                'ros backend: s after which the tracked pose counts as lost', **ro),
+        'joint_tolerance': declare(node, 'joint_tolerance', d.joint_tolerance,
+                                   'ros backend: rad, a joint this close to its goal arrived', **ro),
+        'velocity_scale': declare(node, 'velocity_scale', d.velocity_scale,
+                                  'ros backend: share of the URDF velocity limits for free-space '
+                                  'moves', **ro),
+        'hand_workspace_min': tuple(declare(node, 'hand_workspace_min',
+                                            list(d.hand_workspace_min),
+                                            'ros backend: box the hand base stays in, lower '
+                                            'corner in world, m', **ro)),
+        'hand_workspace_max': tuple(declare(node, 'hand_workspace_max',
+                                            list(d.hand_workspace_max),
+                                            'ros backend: box the hand base stays in, upper '
+                                            'corner in world, m', **ro)),
+    }
+    return RosRobotSettings(**values).validate()

@@ -1,0 +1,154 @@
+"""The executor's ``ros`` backend end to end: grasp_executor drives sim_driver (graspq's pybullet
+robot behind JointTrajectory / JointState topics), each in its own process under
+``graspq up --backend ros``; the tracker without noise and the arm without positioning noise, so
+the outcome of a try is the grasp's, and the same as the ``sim`` backend's.
+"""
+
+import os
+
+import numpy as np
+import pytest
+
+from conftest import (ActionCaller, Client, execute, graspq_exe, HAND, OBJECT, Process,
+                      wait_for)
+
+rclpy = pytest.importorskip('rclpy')
+from graspq_msgs.action import ExecuteGrasp  # noqa: E402
+from sensor_msgs.msg import JointState  # noqa: E402
+
+pytestmark = pytest.mark.ros
+NAMESPACE = '/rosb'
+
+
+def noise_free_candidates():
+    """A top-down grasp and side grasps of the bottle the arm reaches (noise-free), with the
+    outcome the sim backend gives each."""
+    from graspq_core.execution.handmade import top_down_candidate
+    from graspq_core.objects import load_object
+    from graspq_core.simulation.world import World
+    world = World.create(load_object(OBJECT, variant='light'), HAND)
+    try:
+        return [top_down_candidate(world, candidate_id='top-down')]
+    finally:
+        world.close()
+
+
+def sim_outcome(candidate):
+    """(score, reason) of one noise-free try of ``candidate`` on the sim backend."""
+    from graspq_core.execution.arm import ArmKinematics
+    from graspq_core.execution.protocol import run_protocol
+    from graspq_core.execution.sim_robot import SimRobot
+    from graspq_core.objects import load_object
+    from graspq_core.simulation.world import World
+    world = World.create(load_object(OBJECT, variant='light'), HAND,
+                         {'arm': {'noise_position': 0.0, 'noise_orientation': 0.0}})
+    kin = ArmKinematics(world.urdf_path, world.cfg.arm)
+    try:
+        record = run_protocol(SimRobot(world, kin), candidate, 0, np.random.default_rng(0),
+                              estimate_pose=lambda truth: truth, record_stream=False).record
+        return record.score, record.reason
+    finally:
+        kin.close()
+        world.close()
+
+
+@pytest.fixture(scope='module')
+def rosb(tmp_path_factory, ros_env):
+    tmp = tmp_path_factory.mktemp('rosb')
+    argv = [graspq_exe(), 'up', '--backend', 'ros', '--namespace', NAMESPACE,
+            '--nodes', 'object_tracker,grasp_executor', '--log-dir', str(tmp / 'logs'),
+            '-p', 'object_tracker:position_noise:=0.0',
+            '-p', 'object_tracker:orientation_noise:=0.0',
+            '-p', f'grasp_executor:bag_dir:={tmp / "bags"}',
+            '-p', f'grasp_executor:object_id:={OBJECT}', '-p', f'grasp_executor:hand:={HAND}']
+    proc = Process(argv, str(tmp / 'up.log'), env=ros_env)
+    client = Client('rosb_test')
+    action = ActionCaller(ExecuteGrasp, f'{NAMESPACE}/execute_grasp')
+    info = {'node': client.node, 'action': action, 'tmp': tmp, 'proc': proc}
+    try:
+        assert action.wait_for_server(90), proc.output()
+        joints = []
+        sub = client.node.create_subscription(JointState, '/joint_states', joints.append, 10)
+        assert wait_for(lambda: joints, 60), proc.output()
+        client.node.destroy_subscription(sub)
+        yield info
+    finally:
+        action.close()
+        client.close()
+        code = proc.stop(30)
+    assert code == 0, proc.output()
+
+
+def goal_of(candidate, tries=1):
+    from graspq_nodes.conversions import candidate_to_msg
+    return ExecuteGrasp.Goal(candidate=candidate_to_msg(candidate), variant='light',
+                             min_tries=tries, max_tries=tries)
+
+
+def set_driver_parameter(node, name, value):
+    from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+    from rcl_interfaces.srv import SetParameters
+
+    from conftest import call
+    v = ParameterValue(type=ParameterType.PARAMETER_BOOL, bool_value=bool(value))
+    answer = call(node, SetParameters, f'{NAMESPACE}/sim_driver/set_parameters',
+                  SetParameters.Request(parameters=[Parameter(name=name, value=v)]), 30)
+    assert answer.results[0].successful, answer.results[0].reason
+
+
+def test_the_ros_backend_scores_a_grasp_as_the_sim_backend_does(rosb):
+    candidate = noise_free_candidates()[0]
+    expected = sim_outcome(candidate)
+    feedback = []
+    result = execute(rosb, goal_of(candidate), feedback=feedback, timeout=300)
+    assert result.success, result.message
+    (try_,) = result.tries
+    assert try_.reason == expected[1], (try_.reason, expected)   # the reason fixes the score
+    steps = [f.step.value for f in feedback]
+    assert steps == sorted(steps) and len(set(steps)) == 10, steps   # every step, in order
+    assert try_.contacts and try_.joints.name
+    metadata = open(os.path.join(result.bag_path, 'metadata.yaml')).read()
+    assert 'graspq_backend: ros' in metadata
+
+
+def test_joint_states_that_stop_mid_try_end_it_not_valid_and_the_next_goal_runs(rosb):
+    candidate = noise_free_candidates()[0]
+    node = rosb['node']
+    paused = []
+
+    def pause_at_hold():
+        if not paused and rosb.get('feedback') and rosb['feedback'][-1].step.value == 7:
+            set_driver_parameter(node, 'publish_joint_states', False)
+            paused.append(True)
+        return False
+
+    rosb['feedback'] = []
+    handle = rosb['action'].send(goal_of(candidate), rosb['feedback'], 30)
+    assert handle is not None and handle.accepted
+    result_future = handle.get_result_async()
+    assert rosb['action'].until(lambda: pause_at_hold() or result_future.done(), 300)
+    set_driver_parameter(node, 'publish_joint_states', True)
+    result = result_future.result().result
+    assert paused and result.tries, result.message
+    assert result.tries[0].reason == 'robot_timeout', [t.reason for t in result.tries]
+    again = execute(rosb, goal_of(candidate), timeout=300)
+    assert again.success and again.tries[-1].reason == 'ok', again.message
+
+
+def test_cancel_mid_lift_opens_the_hand(rosb):
+    candidate = noise_free_candidates()[0]
+    feedback = []
+    result = execute(rosb, goal_of(candidate), feedback=feedback,
+                     cancel_when=lambda: any(f.step.value == 6 for f in feedback), timeout=300)
+    assert rosb['last_status'] == 5, result.message  # CANCELED
+    steps = [f.step.value for f in feedback]
+    assert 9 in steps and 10 not in steps, steps      # released (OPEN), no RETURN
+    joints = []
+    sub = rosb['node'].create_subscription(JointState, '/joint_states', joints.append, 10)
+    assert wait_for(lambda: joints, 10)
+    rosb['node'].destroy_subscription(sub)
+    from graspq_core.hands import load_hand
+    hand = load_hand(HAND)
+    index = {n: i for i, n in enumerate(joints[-1].name)}
+    opened = [joints[-1].position[index[n]] for n in hand.joint_names if 'med' in n]
+    assert opened and max(opened) < 0.3, opened   # the closing joints are back near open
