@@ -30,6 +30,7 @@ setup(
             'grasp_ranker = graspq_nodes.grasp_ranker:main',
             'grasp_executor = graspq_nodes.grasp_executor:main',
             'bag_replayer = graspq_nodes.bag_replayer:main',
+            'sim_driver = graspq_nodes.sim_driver:main',
         ],
     },
 )
