@@ -138,8 +138,12 @@ def test_joint_states_that_stop_mid_try_end_it_not_valid_and_the_next_goal_runs(
 def test_cancel_mid_lift_opens_the_hand(rosb):
     candidate = noise_free_candidates()[0]
     feedback = []
-    result = execute(rosb, goal_of(candidate), feedback=feedback,
-                     cancel_when=lambda: any(f.step.value == 6 for f in feedback), timeout=300)
+    try:
+        result = execute(rosb, goal_of(candidate), feedback=feedback,
+                         cancel_when=lambda: any(f.step.value == 6 for f in feedback),
+                         timeout=300)
+    except AssertionError:
+        raise AssertionError(str([f.step.value for f in feedback]) + rosb['proc'].output()[-3000:])
     assert rosb['last_status'] == 5, result.message  # CANCELED
     steps = [f.step.value for f in feedback]
     assert 9 in steps and 10 not in steps, steps      # released (OPEN), no RETURN

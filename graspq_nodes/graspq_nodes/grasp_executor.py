@@ -106,7 +106,6 @@ class GraspExecutor(GuardedNode):
                                   callback_group=topics)
         self.guarded_subscription(GraspCandidateArray, names.CANDIDATES, self._on_candidates,
                                   qos.LATCHED, callback_group=topics)
-        self._topics = topics
         if self._backend == 'sim':   # with a robot, its driver publishes what it knows
             self.guarded_timer(1.0 / rate, self._publish_truth, callback_group=topics)
         # Build the default scene now so the ground-truth pose (hence the tracked pose the ranker
@@ -195,7 +194,7 @@ class GraspExecutor(GuardedNode):
                 truth = cv_pose(world.resting_pose(self._orientation))
                 if self._backend == 'ros':
                     from graspq_nodes.ros_robot import RosRobot
-                    robot = RosRobot(self, world, sim[2], self._ros_settings, self._topics,
+                    robot = RosRobot(self, world, sim[2], self._ros_settings,
                                      self.stopping.is_set)
             except BaseException:
                 world.close()

@@ -31,6 +31,7 @@ import threading
 
 from geometry_msgs.msg import PoseStamped
 import numpy as np
+import rclpy
 from rclpy.duration import Duration
 from rclpy.time import Time
 from sensor_msgs.msg import JointState
@@ -51,6 +52,9 @@ from graspq_nodes import names
 MIN_MOVE = 0.2
 #: s the hand is left to follow the arm after a free-space move
 AFTER_MOVE = 0.1
+#: joint-state periods from a hand command to the joint states that show it (publish, the
+#: driver's next control tick, its joint states), allowed for in the closing rule's lag test
+COMMAND_LATENCY_PERIODS = 3
 
 
 @dataclass
@@ -117,19 +121,30 @@ class RosRobot(Robot):
 
     Parameters
     ----------
-    node : rclpy Node (multi-threaded executor: the subscriptions are served while a try runs)
+    node : the rclpy Node it works for: the robot's own node (``<name>_robot``, spun by a
+        thread of its own) is made in its namespace and context
     shadow : graspq_core.simulation.world.World of the object and hand (never stepped)
     kin : ArmKinematics of the robot's URDF
     settings : RosRobotSettings
-    callback_group : for the subscriptions (reentrant)
     stopping : callable() -> bool, True when the node is shutting down
     """
 
     backend = 'ros'
 
-    def __init__(self, node, shadow, kin, settings, callback_group=None, stopping=None):
-        self.node, self.shadow, self.kin = node, shadow, kin
+    def __init__(self, node, shadow, kin, settings, stopping=None):
+        from rclpy.executors import SingleThreadedExecutor
         self.settings = settings.validate()
+        self.shadow, self.kin = shadow, kin
+        # Joint states come at 100+ Hz: a node of its own, spun by one thread, receives every
+        # one; on the executor node's multi-threaded executor about a quarter arrived, with
+        # gaps of up to 0.7 s (measured on sim_driver at 120 Hz)
+        self.node = rclpy.create_node(f'{node.get_name()}_robot', namespace=node.get_namespace(),
+                                      context=node.context)
+        self._spinner = SingleThreadedExecutor(context=node.context)
+        self._spinner.add_node(self.node)
+        self._spin_thread = threading.Thread(target=self._spin, daemon=True,
+                                             name='ros_robot_feedback')
+        node = self.node
         self._stopping = stopping or (lambda: False)
         self.arm_names = tuple(ARM_JOINTS)
         self._cond = threading.Condition()
@@ -143,28 +158,29 @@ class RosRobot(Robot):
         self._vmax = _velocity_limits(kin)
         self._subs = [
             node.create_subscription(JointState, settings.joint_states_topic, self._on_joints,
-                                     50, callback_group=callback_group),
-            node.create_subscription(PoseStamped, names.OBJECT_POSE, self._on_tracked, 10,
-                                     callback_group=callback_group)]
+                                     50),
+            node.create_subscription(PoseStamped, names.OBJECT_POSE, self._on_tracked, 10)]
         self._arm_pub = node.create_publisher(JointTrajectory, settings.arm_command_topic, 10)
         if settings.hand_command == 'trajectory':
             self._hand_pub = node.create_publisher(JointTrajectory, settings.hand_command_topic, 10)
         else:
             self._hand_pub = node.create_publisher(Float64MultiArray, settings.hand_forward_topic,
                                                    10)
-        self._place = node.create_client(Trigger, settings.place_service,
-                                         callback_group=callback_group) \
+        self._place = node.create_client(Trigger, settings.place_service) \
             if settings.place_service else None
+        self._spin_thread.start()
+
+    def _spin(self):
+        try:
+            self._spinner.spin()
+        except Exception:  # noqa: BLE001 - shut down under it; the protocol sees no feedback
+            pass
 
     def close(self):
-        """Destroy the subscriptions, publishers and client (the node lives on)."""
-        for sub in self._subs:
-            self.node.destroy_subscription(sub)
-        self.node.destroy_publisher(self._arm_pub)
-        self.node.destroy_publisher(self._hand_pub)
-        if self._place is not None:
-            self.node.destroy_client(self._place)
-        self._subs = []
+        """Stop receiving and destroy the robot's node (the executor node lives on)."""
+        self._spinner.shutdown()
+        self._spin_thread.join(5.0)
+        self.node.destroy_node()
 
     @property
     def cfg(self):
@@ -335,26 +351,32 @@ class RosRobot(Robot):
         self._check_motion(start.arm, points, times)
         msg = JointTrajectory(joint_names=list(self.arm_names))
         for q, t in zip(points, times):
+            q = np.clip(np.asarray(q, float), self.kin.arm_lower, self.kin.arm_upper)
             msg.points.append(JointTrajectoryPoint(
                 positions=[float(v) for v in q],
                 time_from_start=Duration(seconds=float(t)).to_msg()))
-        goal = np.asarray(points[-1], float)
+        goal = np.clip(np.asarray(points[-1], float), self.kin.arm_lower, self.kin.arm_upper)
         self._commanded = goal
         self._arm_pub.publish(msg)
         end = start.t + float(times[-1])
         deadline = end + float(self.settings.motion_timeout)
         tol = float(self.settings.joint_tolerance)
         if watch is None:
-            self._await(lambda s: s.t >= end and np.all(np.abs(s.arm - goal) <= tol), deadline,
-                        what)
-            return
-        i = 0
-        while True:
-            sample = self._await(lambda s, c=self._count: s.count > c, deadline, what)
-            if sample.t >= end and np.all(np.abs(sample.arm - goal) <= tol):
-                return
-            watch(4 * i)   # the steps call their checks on every 4th index
-            i += 1
+            arrived = self._await(lambda s: s.t >= end and np.all(np.abs(s.arm - goal) <= tol),
+                                  deadline, what)
+        else:
+            i = 0
+            while True:
+                arrived = self._await(lambda s, c=self._count: s.count > c, deadline, what)
+                if arrived.t >= end and np.all(np.abs(arrived.arm - goal) <= tol):
+                    break
+                watch(4 * i)   # the steps call their checks on every 4th index
+                i += 1
+        # what follows a motion asks where the object is now: a pose tracked while the hand
+        # was still moving lags it by the tracker's period (2 cm at the lift's 15 cm/s)
+        if self._fresh_pose(arrived.t) is None:
+            raise RobotFault('robot_timeout', 'tracking lost: no object pose after '
+                             f'{what} ({self.settings.pose_timeout:g} s)')
 
     def _check_motion(self, q0, points, times):
         previous, t_prev = np.asarray(q0, float), 0.0
@@ -420,6 +442,10 @@ class RosRobot(Robot):
 
     def _command_hand(self, targets, forces):
         names = list(self.joint_names)
+        # measured positions a hair past a limit (the simulation's, a real encoder's) would
+        # make the controller refuse the whole command
+        mh = self.shadow.mhand
+        targets = np.clip(np.asarray(targets, float), mh.lower, mh.upper)
         if self.settings.hand_command == 'forward':
             self._hand_pub.publish(Float64MultiArray(data=[float(v) for v in targets]))
             return
@@ -442,7 +468,7 @@ class RosRobot(Robot):
         settings.settle_steps = max(int(round(settings.settle_steps * settings.dt / period)), 1)
         settings.dt = period
         settings.max_time = float(max_time)
-        remote = _RemoteHand(self)
+        remote = _RemoteHand(self, period)
         steps, info = close_hand(remote, self._latest().hand, settings)
         keep_squeezing(remote, info)
         info['steps'] = steps
@@ -497,11 +523,17 @@ class _RemoteHand:
     """The hand behind its controller, shaped like the hand body the closing rule drives: the
     model's constants, commands published, one step = one joint state."""
 
-    def __init__(self, robot):
+    def __init__(self, robot, period):
         self._robot = robot
         model = robot.shadow.mhand
-        for name in ('names', 'motors', 'hold_torque', 'speed', 'upper', 'lower', 'lag_tol'):
+        for name in ('names', 'motors', 'hold_torque', 'speed', 'upper', 'lower'):
             setattr(self, name, getattr(model, name))
+        # A command shows in the joint states a round trip later; meanwhile the target runs
+        # ahead by the closing speed: without that margin every joint looks blocked at once.
+        ratio = max((abs(float(r)) for m in model.motors for stage in m['stages']
+                     for r in stage['drive'].values()), default=1.0)
+        self.lag_tol = float(model.lag_tol) + COMMAND_LATENCY_PERIODS * period * \
+            float(model.speed) * ratio
 
     def command(self, targets, forces):
         self._robot._command_hand(targets, forces)
