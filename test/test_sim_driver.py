@@ -34,17 +34,34 @@ def _seconds(stamp):
     return stamp.sec + 1e-9 * stamp.nanosec
 
 
+class FastClient(Client):
+    """conftest's Client spun by a single-threaded executor: rclpy's MultiThreadedExecutor
+    received only a quarter of 2 x 120 messages/s here, with gaps of 0.7 s (a deep queue then
+    lagged 0.4 s behind the driver); a SingleThreadedExecutor gets every one."""
+
+    def __init__(self, name):
+        import threading
+        from rclpy.executors import SingleThreadedExecutor
+        self.context = rclpy.Context()
+        self.context.init()
+        self.node = rclpy.create_node(name, context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
+        self.thread.start()
+
+
 class Driver:
     """The driver process and a client node that records what it publishes."""
 
     def __init__(self, tmp):
         self.proc = Process([_exe(), '--ros-args', '-r', f'__ns:={NS}'],
                             str(tmp / 'sim_driver.log'), env=dict(os.environ))
-        self.client = Client('sim_driver_test')
+        self.client = FastClient('sim_driver_test')
         node = self.client.node
         self.states, self.clocks = [], []
-        node.create_subscription(JointState, '/joint_states', self.states.append, 50)
-        node.create_subscription(Clock, '/clock', self.clocks.append, 50)
+        node.create_subscription(JointState, '/joint_states', self.states.append, 10)
+        node.create_subscription(Clock, '/clock', self.clocks.append, 10)
         self.arm = node.create_publisher(JointTrajectory, '/arm_controller/joint_trajectory', 10)
         self.hand = node.create_publisher(JointTrajectory, '/hand_controller/joint_trajectory', 10)
         self.forward = node.create_publisher(Float64MultiArray, '/hand_controller/commands', 10)
@@ -109,8 +126,9 @@ def test_joint_states_and_clock(driver):
         assert len(m.position) == len(m.velocity) == len(m.effort) == 15
     stamps = [_seconds(m.header.stamp) for m in msgs]
     assert all(b > a for a, b in zip(stamps, stamps[1:]))
-    # 2 steps of 1/240 s per tick at 120 Hz
-    assert abs((stamps[-1] - stamps[0]) / 19 - 1 / 120) < 1e-6
+    # 2 steps of 1/240 s per tick at 120 Hz (a subscriber that lags may miss some ticks)
+    ticks = [(b - a) * 120 for a, b in zip(stamps, stamps[1:])]
+    assert all(abs(t - round(t)) < 1e-3 for t in ticks), ticks
     c0 = _seconds(driver.clocks[-1].clock)
     assert wait_for(lambda: _seconds(driver.clocks[-1].clock) > c0 + 0.1, 5)
     # the driver's clock is near the wall clock (real_time_factor 1)
@@ -180,13 +198,16 @@ def test_hand_closes_and_place_object(driver):
 
 def test_publish_joint_states_switch(driver):
     assert driver.set_param('publish_joint_states', False).successful
-    time.sleep(0.3)   # what was in flight arrives
-    count, clocks = len(driver.states), len(driver.clocks)
+    time.sleep(0.1)
+    off = _seconds(driver.clocks[-1].clock)   # the driver's time when it had stopped
+    count = len(driver.states)
     time.sleep(0.5)
-    assert len(driver.states) == count
-    assert len(driver.clocks) > clocks   # the simulation goes on
+    late = [m for m in driver.states[count:] if _seconds(m.header.stamp) > off]
+    assert not late, [_seconds(m.header.stamp) - off for m in late]
+    assert _seconds(driver.clocks[-1].clock) > off + 0.3   # the simulation goes on
     assert driver.set_param('publish_joint_states', True).successful
     assert wait_for(lambda: len(driver.states) > count + 5, 5)
+    assert _seconds(driver.states[-1].header.stamp) > off + 0.5
 
 
 def test_a_bad_parameter_exits_with_status_2(tmp_path, ros_env):
@@ -196,3 +217,29 @@ def test_a_bad_parameter_exits_with_status_2(tmp_path, ros_env):
     assert p.proc.returncode == 2, p.output()
     assert 'real_time_factor' in p.output()
     p.stop()
+
+
+def test_graspq_up_starts_it_on_request_and_the_tracker_follows_its_truth(tmp_path, ros_env):
+    from geometry_msgs.msg import PoseStamped
+    from conftest import graspq_exe
+    ns = '/sim_driver_up'
+    argv = [graspq_exe(), 'up', '--namespace', ns, '--nodes', 'object_tracker',
+            '--with', 'sim_driver', '--log-dir', str(tmp_path / 'logs')]
+    argv += [a for t in ('joint_states', 'clock', 'arm_command', 'hand_command', 'hand_forward')
+             for a in ('-p', f'sim_driver:{t}_topic:={ns}/{t}')]
+    up = Process(argv, str(tmp_path / 'up.log'), env=dict(os.environ))
+    client = Client('sim_driver_up_test')
+    try:
+        truth, tracked, states = [], [], []
+        node = client.node
+        node.create_subscription(PoseStamped, f'{ns}/sim/object_pose_true', truth.append, 10)
+        node.create_subscription(PoseStamped, f'{ns}/object_pose', tracked.append, 10)
+        node.create_subscription(JointState, f'{ns}/joint_states', states.append, 10)
+        assert wait_for(lambda: truth and tracked and states, 60), up.output()
+        t, e = truth[-1].pose.position, tracked[-1].pose.position
+        assert truth[-1].header.frame_id == 'world'
+        assert abs(t.x - e.x) < 0.05 and abs(t.z - e.z) < 0.05   # the noisy truth
+    finally:
+        client.close()
+        code = up.stop(30)
+    assert code == 0, up.output()

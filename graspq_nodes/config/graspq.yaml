@@ -56,3 +56,21 @@
     pose_timeout: 5.0
     publish_rate_hz: 20.0
     max_tries_limit: 20
+# Optional (graspq up --with sim_driver): the simulated robot behind ros2_control-style topics.
+# Its topics are absolute (the ros2_control names); its true object pose is sim/object_pose_true,
+# which the grasp_executor also publishes: run one of the two simulations per namespace.
+/**/sim_driver:
+  ros__parameters:
+    object_id: bottle
+    hand: barrett
+    variant: light
+    orientation_id: 0                   # stable pose place_object uses (may change at run time)
+    control_rate_hz: 120.0              # ticks per driver second (2 physics steps of 1/240 s)
+    real_time_factor: 1.0
+    truth_rate_hz: 20.0
+    publish_joint_states: true          # false: fault injection, no joint states
+    joint_states_topic: /joint_states
+    arm_command_topic: /arm_controller/joint_trajectory
+    hand_command_topic: /hand_controller/joint_trajectory
+    hand_forward_topic: /hand_controller/commands
+    clock_topic: /clock

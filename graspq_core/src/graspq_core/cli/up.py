@@ -23,7 +23,10 @@ from graspq_core.errors import InputError
 
 SUITE = ('object_tracker', 'candidate_generator', 'metric_evaluator', 'success_predictor',
          'grasp_ranker', 'grasp_executor')
-NODES = SUITE + ('bag_replayer', 'sim_driver')
+#: Nodes started only when asked (``--nodes`` or ``--with``): the bag replayer, and the simulated
+#: robot driver (joint states and trajectories, /clock) for an executor commanding a robot over ROS.
+OPTIONAL = ('bag_replayer', 'sim_driver')
+NODES = SUITE + OPTIONAL
 DEFAULT_NAMESPACE = '/graspq'
 _PR_SET_PDEATHSIG = 1
 
@@ -207,9 +210,13 @@ def stop_suite(procs, grace=10.0):
 
 def _run(args):
     nodes = [n.strip() for n in args.nodes.split(',') if n.strip()] if args.nodes else list(SUITE)
+    for extra_node in (n.strip() for n in (args.with_nodes or '').split(',')):
+        if extra_node and extra_node not in nodes:
+            nodes.append(extra_node)
     unknown = sorted(set(nodes) - set(NODES))
     if unknown:
-        raise InputError(f'unknown node {unknown[0]}; the suite is {", ".join(SUITE)}')
+        raise InputError(f'unknown node {unknown[0]}; the suite is {", ".join(SUITE)} '
+                         f'(optional: {", ".join(OPTIONAL)})')
     if args.max_restarts < 0:
         raise InputError('--max-restarts must be >= 0')
     extra = []
@@ -260,6 +267,9 @@ def register(subparsers):
     parser = subparsers.add_parser('up', help='start the node suite (separate processes)',
                                    description=__doc__.split('\n\n')[0])
     parser.add_argument('--nodes', help=f'comma-separated subset (default: {",".join(SUITE)})')
+    parser.add_argument('--with', dest='with_nodes', metavar='NODES',
+                        help=f'comma-separated optional nodes started besides the others '
+                             f'({",".join(OPTIONAL)})')
     parser.add_argument('--params', help='ROS parameter file (default: the installed '
                                          'graspq_nodes/config/graspq.yaml; use /**/NODE: keys so '
                                          'that they match under any namespace)')
