@@ -275,7 +275,8 @@ class SimDriver(GuardedNode):
         self._timer = self.guarded_timer(self._k * self.world.dt / self._rtf, self._tick,
                                          callback_group=MutuallyExclusiveCallbackGroup())
         self.get_logger().info(
-            f'{self.world.obj.id} ({variant}) + {hand}: {self._k} steps of {self.world.dt * 1e3:.3g} ms per tick, '
+            f'{self.world.obj.id} ({variant}) + {hand}: {self._k} steps of '
+            f'{self.world.dt * 1e3:.3g} ms per tick, '
             f'real_time_factor {self._rtf:g}; joints {", ".join(self.joint_names)}')
 
     # --- set-up ---------------------------------------------------------------------------------
@@ -401,8 +402,8 @@ class SimDriver(GuardedNode):
         except InputError as exc:
             self.get_logger().error(f'rejected: {exc}')
             return
-        efforts = np.array([e if e is not None else np.full(len(cols), self.world.mhand.hold_torque)
-                            for e in limits])
+        hold = np.full(len(cols), self.world.mhand.hold_torque)
+        efforts = np.array([hold if e is None else e for e in limits])
         with self._lock:
             self._release_hand_joints(cols)
             if len(times) == 1 and times[0] == 0.0:
