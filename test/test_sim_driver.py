@@ -243,3 +243,53 @@ def test_graspq_up_starts_it_on_request_and_the_tracker_follows_its_truth(tmp_pa
         client.close()
         code = up.stop(30)
     assert code == 0, up.output()
+
+
+def test_in_process_hand_interpolation_subsets_and_arm_hold():
+    """The driver's command semantics, ticked by hand (no timing): a hand trajectory over a
+    subset interpolates from the current targets with its torque limits, a later command takes
+    only its own joints, an empty arm trajectory stops the arm where it is."""
+    import numpy as np
+    from graspq_nodes.sim_driver import SimDriver
+    context = rclpy.Context()
+    context.init()
+    node = SimDriver(context=context)
+    try:
+        node._timer.cancel()   # ticked below
+        dt = node.world.dt * node._k
+        med = ['f1_med_joint', 'f2_med_joint', 'f3_med_joint']
+        cols = [node.hand_names.index(n) for n in med]
+        node._on_hand(trajectory(med, ([1.0] * 3, 1.0, [2.0] * 3), ([2.0] * 3, 2.0, [4.0] * 3)))
+        for _ in range(int(round(0.5 / dt))):
+            node._tick()
+        assert np.allclose(node._hand_targets[cols], 0.5, atol=1e-6)
+        assert np.allclose(node._hand_forces[cols], 2.0)
+        # f1 taken by a command of its own; f2 and f3 go on
+        node._on_hand(trajectory(['f1_med_joint'], ([0.2], 0.0)))
+        assert node._hand_targets[cols[0]] == 0.2
+        assert node._hand_forces[cols[0]] == node.world.mhand.hold_torque
+        for _ in range(int(round(1.0 / dt))):
+            node._tick()
+        assert np.allclose(node._hand_targets[cols], [0.2, 1.5, 1.5], atol=1e-6)
+        assert np.allclose(node._hand_forces[cols], [node.world.mhand.hold_torque, 4.0, 4.0])
+        for _ in range(int(round(1.0 / dt))):
+            node._tick()
+        assert np.allclose(node._hand_targets[cols], [0.2, 2.0, 2.0]) and not node._hand_motions
+        # a bad hand command changes nothing
+        node._on_hand(trajectory(['f1_med_joint'], ([9.0], 0.0)))
+        node._on_hand(trajectory(['f1_med_joint'], ([1.0], 0.0, [-1.0])))
+        assert node._hand_targets[cols[0]] == 0.2
+        # the arm: a move, stopped half way by an empty trajectory
+        q0 = node._arm_q.copy()
+        node._on_arm(trajectory(ARM, (q0 + 0.2, 1.0)))
+        for _ in range(int(round(0.5 / dt))):
+            node._tick()
+        assert np.allclose(node._arm_q, q0 + 0.1, atol=1e-6)
+        node._on_arm(JointTrajectory())
+        for _ in range(10):
+            node._tick()
+        assert np.allclose(node.world.arm_positions(), q0 + 0.1, atol=1e-6)
+    finally:
+        node.close()
+        node.destroy_node()
+        context.try_shutdown()

@@ -193,8 +193,8 @@ class _HandMotion:
 class SimDriver(GuardedNode):
     """The simulated robot behind joint states, joint trajectories and a clock."""
 
-    def __init__(self):
-        super().__init__('sim_driver')
+    def __init__(self, **kwargs):
+        super().__init__('sim_driver', **kwargs)
         ro = {'read_only': True}
         object_id = declare(self, 'object_id', 'bottle', 'object on the table (a built-in, or a '
                             'mesh in data_dirs)', **ro)
