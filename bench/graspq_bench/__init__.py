@@ -24,6 +24,7 @@ BENCHES = {
     'engine': 'engine',
     'ranking': 'ranking',
     'soak': 'soak',
+    'ros-backend': 'ros_backend',
 }
 #: Benchmarks ``make bench`` leaves out (they run for long); run them by name.
-MANUAL = ('soak',)
+MANUAL = ('soak', 'ros-backend')

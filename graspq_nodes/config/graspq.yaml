@@ -56,9 +56,11 @@
     pose_timeout: 5.0
     publish_rate_hz: 20.0
     max_tries_limit: 20
-# Optional (graspq up --with sim_driver): the simulated robot behind ros2_control-style topics.
-# Its topics are absolute (the ros2_control names); its true object pose is sim/object_pose_true,
-# which the grasp_executor also publishes: run one of the two simulations per namespace.
+    backend: sim                        # 'ros': drive a robot's controllers (docs/real-robot.md)
+# Optional (graspq up --backend ros starts it; or --with sim_driver): the simulated robot behind
+# ros2_control-style topics. Its topics are absolute (the ros2_control names); its true object
+# pose is sim/object_pose_true, which a grasp_executor with backend sim also publishes: run one of
+# the two simulations per namespace.
 /**/sim_driver:
   ros__parameters:
     object_id: bottle
