@@ -103,15 +103,21 @@ OBJECT, HAND = 'bottle', 'barrett'  # upright: reachable top and side grasps
 
 
 class Client:
-    """An rclpy node in its own context, spun by a multi-threaded executor in a thread."""
+    """An rclpy node in its own context, spun by an executor in a thread.
 
-    def __init__(self, name):
+    ``single_threaded``: for high-rate topics (joint states at 120 Hz): rclpy's
+    MultiThreadedExecutor received only a quarter of 2 x 120 messages/s here, with gaps of
+    0.7 s; a SingleThreadedExecutor gets every one.
+    """
+
+    def __init__(self, name, single_threaded=False):
         import rclpy
-        from rclpy.executors import MultiThreadedExecutor
+        from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
         self.context = rclpy.Context()
         self.context.init()
         self.node = rclpy.create_node(name, context=self.context)
-        self.executor = MultiThreadedExecutor(context=self.context)
+        kind = SingleThreadedExecutor if single_threaded else MultiThreadedExecutor
+        self.executor = kind(context=self.context)
         self.executor.add_node(self.node)
         self.thread = threading.Thread(target=self.executor.spin, daemon=True)
         self.thread.start()

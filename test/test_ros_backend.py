@@ -21,14 +21,18 @@ NAMESPACE = '/rosb'
 
 
 def noise_free_candidates():
-    """A top-down grasp and side grasps of the bottle the arm reaches (noise-free), with the
-    outcome the sim backend gives each."""
+    """Top-down grasps of the bottle, by name: centred (the arm reaches it and it holds) and
+    15 cm above the bottle (beyond the arm's reach with the lift: ik_failed). Marginal grasps
+    are left to ``graspq bench ros-backend``: a fingertip on the rim tips the bottle one way or
+    the other, and the reason then differs between any two simulations."""
     from graspq_core.execution.handmade import top_down_candidate
     from graspq_core.objects import load_object
     from graspq_core.simulation.world import World
     world = World.create(load_object(OBJECT, variant='light'), HAND)
     try:
-        return [top_down_candidate(world, candidate_id='top-down')]
+        return {'top-down': top_down_candidate(world, candidate_id='top-down'),
+                'out-of-reach': top_down_candidate(world, standoff=0.15,
+                                                   candidate_id='out-of-reach')}
     finally:
         world.close()
 
@@ -60,9 +64,12 @@ def rosb(tmp_path_factory, ros_env):
             '-p', 'object_tracker:position_noise:=0.0',
             '-p', 'object_tracker:orientation_noise:=0.0',
             '-p', f'grasp_executor:bag_dir:={tmp / "bags"}',
-            '-p', f'grasp_executor:object_id:={OBJECT}', '-p', f'grasp_executor:hand:={HAND}']
+            '-p', f'grasp_executor:object_id:={OBJECT}', '-p', f'grasp_executor:hand:={HAND}',
+            # the operator has 2 s to overrule each judged try (test_the_operator...)
+            '-p', 'grasp_executor:operator_verdict:=true',
+            '-p', 'grasp_executor:verdict_timeout:=2.0']
     proc = Process(argv, str(tmp / 'up.log'), env=ros_env)
-    client = Client('rosb_test')
+    client = Client('rosb_test', single_threaded=True)
     action = ActionCaller(ExecuteGrasp, f'{NAMESPACE}/execute_grasp')
     info = {'node': client.node, 'action': action, 'tmp': tmp, 'proc': proc}
     try:
@@ -96,23 +103,26 @@ def set_driver_parameter(node, name, value):
     assert answer.results[0].successful, answer.results[0].reason
 
 
-def test_the_ros_backend_scores_a_grasp_as_the_sim_backend_does(rosb):
-    candidate = noise_free_candidates()[0]
+@pytest.mark.parametrize('name', ['top-down', 'out-of-reach'])
+def test_the_ros_backend_scores_a_grasp_as_the_sim_backend_does(rosb, name):
+    candidate = noise_free_candidates()[name]
     expected = sim_outcome(candidate)
     feedback = []
     result = execute(rosb, goal_of(candidate), feedback=feedback, timeout=300)
     assert result.success, result.message
     (try_,) = result.tries
     assert try_.reason == expected[1], (try_.reason, expected)   # the reason fixes the score
-    steps = [f.step.value for f in feedback]
-    assert steps == sorted(steps) and len(set(steps)) == 10, steps   # every step, in order
-    assert try_.contacts and try_.joints.name
+    steps = sorted(set(f.step.value for f in feedback))
+    assert [f.step.value for f in feedback] == sorted(f.step.value for f in feedback)
+    # every step in order; a try the arm cannot reach ends at CHECK_FEASIBLE
+    assert steps == (list(range(1, 11)) if expected[1] == 'ok' else [1, 2, 3]), steps
+    assert bool(try_.contacts) == (expected[1] == 'ok') and try_.joints.name
     metadata = open(os.path.join(result.bag_path, 'metadata.yaml')).read()
     assert 'graspq_backend: ros' in metadata
 
 
 def test_joint_states_that_stop_mid_try_end_it_not_valid_and_the_next_goal_runs(rosb):
-    candidate = noise_free_candidates()[0]
+    candidate = noise_free_candidates()['top-down']
     node = rosb['node']
     paused = []
 
@@ -136,14 +146,10 @@ def test_joint_states_that_stop_mid_try_end_it_not_valid_and_the_next_goal_runs(
 
 
 def test_cancel_mid_lift_opens_the_hand(rosb):
-    candidate = noise_free_candidates()[0]
+    candidate = noise_free_candidates()['top-down']
     feedback = []
-    try:
-        result = execute(rosb, goal_of(candidate), feedback=feedback,
-                         cancel_when=lambda: any(f.step.value == 6 for f in feedback),
-                         timeout=300)
-    except AssertionError:
-        raise AssertionError(str([f.step.value for f in feedback]) + rosb['proc'].output()[-3000:])
+    result = execute(rosb, goal_of(candidate), feedback=feedback,
+                     cancel_when=lambda: any(f.step.value == 6 for f in feedback), timeout=300)
     assert rosb['last_status'] == 5, result.message  # CANCELED
     steps = [f.step.value for f in feedback]
     assert 9 in steps and 10 not in steps, steps      # released (OPEN), no RETURN
@@ -156,3 +162,29 @@ def test_cancel_mid_lift_opens_the_hand(rosb):
     index = {n: i for i, n in enumerate(joints[-1].name)}
     opened = [joints[-1].position[index[n]] for n in hand.joint_names if 'med' in n]
     assert opened and max(opened) < 0.3, opened   # the closing joints are back near open
+
+
+def test_the_operator_overrules_a_held_try_and_a_verdict_nobody_asked_for_is_refused(rosb):
+    from conftest import call
+    from graspq_msgs.msg import GraspOutcome
+    from graspq_msgs.srv import TryVerdict
+    node, action = rosb['node'], rosb['action']
+    fail = TryVerdict.Request(score=GraspOutcome(value=GraspOutcome.FAIL), note='it slid')
+    early = call(node, TryVerdict, f'{NAMESPACE}/try_verdict', fail, 30)
+    assert not early.success and early.message == 'no try is waiting for a verdict'
+    feedback = []
+    handle = action.send(goal_of(noise_free_candidates()['top-down']), feedback, 30)
+    assert handle is not None and handle.accepted
+    assert action.until(lambda: any(f.step.value == 7 for f in feedback), 120)   # HOLD
+    said = None
+    for _ in range(100):   # the verdict is asked once the 3 s hold is over
+        said = call(node, TryVerdict, f'{NAMESPACE}/try_verdict', fail, 30)
+        if said.success:
+            break
+        action.until(lambda: False, 0.05)
+    assert said.success and said.message.endswith('FAIL'), said.message
+    result_future = handle.get_result_async()
+    assert action.until(result_future.done, 120)
+    (try_,) = result_future.result().result.tries
+    assert (try_.score.value, try_.reason) == (GraspOutcome.FAIL, 'operator_fail')
+    assert try_.last_step.value == 7

@@ -34,30 +34,13 @@ def _seconds(stamp):
     return stamp.sec + 1e-9 * stamp.nanosec
 
 
-class FastClient(Client):
-    """conftest's Client spun by a single-threaded executor: rclpy's MultiThreadedExecutor
-    received only a quarter of 2 x 120 messages/s here, with gaps of 0.7 s (a deep queue then
-    lagged 0.4 s behind the driver); a SingleThreadedExecutor gets every one."""
-
-    def __init__(self, name):
-        import threading
-        from rclpy.executors import SingleThreadedExecutor
-        self.context = rclpy.Context()
-        self.context.init()
-        self.node = rclpy.create_node(name, context=self.context)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
-        self.thread.start()
-
-
 class Driver:
     """The driver process and a client node that records what it publishes."""
 
     def __init__(self, tmp):
         self.proc = Process([_exe(), '--ros-args', '-r', f'__ns:={NS}'],
                             str(tmp / 'sim_driver.log'), env=dict(os.environ))
-        self.client = FastClient('sim_driver_test')
+        self.client = Client('sim_driver_test', single_threaded=True)
         node = self.client.node
         self.states, self.clocks = [], []
         node.create_subscription(JointState, '/joint_states', self.states.append, 10)
@@ -228,7 +211,7 @@ def test_graspq_up_starts_it_on_request_and_the_tracker_follows_its_truth(tmp_pa
     argv += [a for t in ('joint_states', 'clock', 'arm_command', 'hand_command', 'hand_forward')
              for a in ('-p', f'sim_driver:{t}_topic:={ns}/{t}')]
     up = Process(argv, str(tmp_path / 'up.log'), env=dict(os.environ))
-    client = Client('sim_driver_up_test')
+    client = Client('sim_driver_up_test', single_threaded=True)
     try:
         truth, tracked, states = [], [], []
         node = client.node
@@ -255,7 +238,7 @@ def test_in_process_hand_interpolation_subsets_and_arm_hold():
     context.init()
     node = SimDriver(context=context)
     try:
-        node._timer.cancel()   # ticked below
+        node.stop_control_loop()   # ticked below
         dt = node.world.dt * node._k
         med = ['f1_med_joint', 'f2_med_joint', 'f3_med_joint']
         cols = [node.hand_names.index(n) for n in med]

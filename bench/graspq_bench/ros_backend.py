@@ -107,6 +107,7 @@ def _ros(args, candidates, tmp):
     from rclpy.action import ActionClient
     from rclpy.executors import SingleThreadedExecutor
 
+    from graspq_core.constants import SCORES
     from graspq_core.errors import InputError
     from graspq_msgs.action import ExecuteGrasp
     from graspq_nodes.conversions import candidate_to_msg
@@ -144,8 +145,7 @@ def _ros(args, candidates, tmp):
             wall = time.perf_counter() - start
             first = result.tries[0] if result.tries else None
             out.append({'reason': first.reason if first else 'none',
-                        # graspq_msgs/GraspOutcome: UNKNOWN=0, SUCCESS=1, FAIL=2
-                        'score': ('UNKNOWN', 'SUCCESS', 'FAIL')[first.score.value]
+                        'score': SCORES[first.score.value]
                         if first else 'UNKNOWN',
                         'valid_tries': len(result.tries), 'wall_s': wall})
     finally:

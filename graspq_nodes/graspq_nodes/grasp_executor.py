@@ -29,12 +29,13 @@ import time
 from geometry_msgs.msg import PoseStamped
 from graspq_msgs.action import ExecuteGrasp
 from graspq_msgs.msg import ExperimentalGrasp, GraspCandidateArray, GraspClass, ProtocolStep
+from graspq_msgs.srv import TryVerdict
 import numpy as np
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.time import Time
 
-from graspq_core.constants import GRASP_CLASSES, PROTOCOL_STEPS
+from graspq_core.constants import GRASP_CLASSES, PROTOCOL_STEPS, SCORES
 from graspq_core.errors import GraspqError, InputError
 from graspq_nodes import conversions as cv
 from graspq_nodes import names, qos
@@ -83,6 +84,17 @@ class GraspExecutor(GuardedNode):
                              "checks ('' = graspq's KUKA iiwa with the hand)", **ro)
         from graspq_nodes.ros_robot import declare_settings
         self._ros_settings = declare_settings(self)
+        self._operator = declare(self, 'operator_verdict', False,
+                                 'wait for the operator\'s verdict on every judged try '
+                                 '(service try_verdict) before the judgement from the tracked '
+                                 'pose stands', **ro)
+        self._verdict_timeout = declare(self, 'verdict_timeout', 30.0,
+                                        's to wait for the operator\'s verdict', **ro)
+        if not 0 < self._verdict_timeout <= 3600:
+            raise InputError('verdict_timeout must be in (0, 3600]')
+        self._verdict = threading.Condition()
+        self._verdict_for = None   # try id waiting for a verdict
+        self._verdict_said = None
         self._robot = None        # RosRobot of the current scene (ros backend)
         if not 0 < rate <= 1000 or not 0 < self._pose_timeout <= 60:
             raise InputError('publish_rate_hz must be in (0, 1000] and pose_timeout in (0, 60]')
@@ -111,6 +123,9 @@ class GraspExecutor(GuardedNode):
         # Build the default scene now so the ground-truth pose (hence the tracked pose the ranker
         # plans with) is the real resting pose from the start.
         self._world(self._default_object, self._default_hand, 'light')
+        if self._operator:
+            self.guarded_service(TryVerdict, names.TRY_VERDICT, self._on_verdict,
+                                 callback_group=topics)
         self._action = ActionServer(
             self, ExecuteGrasp, names.EXECUTE_GRASP, self._execute,
             goal_callback=self._on_goal,
@@ -158,6 +173,37 @@ class GraspExecutor(GuardedNode):
             if not fresh or self.stopping.is_set():
                 return None
             return self._tracked[1]
+
+    # --- the operator -----------------------------------------------------------------------
+    def _ask_verdict(self, record):
+        """The protocol's verdict hook: wait up to ``verdict_timeout`` for try_verdict."""
+        self.get_logger().info(f'try {record.try_id}: judged {record.score} ({record.reason}); '
+                               f'waiting {self._verdict_timeout:g} s for the operator '
+                               f'({names.TRY_VERDICT})')
+        with self._verdict:
+            self._verdict_for, self._verdict_said = record.try_id, None
+            try:
+                self._verdict.wait_for(lambda: self._verdict_said is not None
+                                       or self.stopping.is_set(), self._verdict_timeout)
+                return self._verdict_said
+            finally:
+                self._verdict_for = None
+
+    def _on_verdict(self, request, response, work):
+        score = request.score.value
+        if score >= len(SCORES):
+            raise InputError(f'score must be UNKNOWN (0), SUCCESS (1) or FAIL (2), not {score}')
+        with self._verdict:
+            if self._verdict_for is None:
+                raise InputError('no try is waiting for a verdict')
+            self._verdict_said = SCORES[score]
+            try_id = self._verdict_for
+            self._verdict.notify_all()
+        note = request.note[:200].replace('\n', ' ')
+        self.get_logger().info(f'try {try_id}: operator says {self._verdict_said}'
+                               + (f' ({note})' if note else ''))
+        response.success, response.message = True, f'{try_id}: {self._verdict_said}'
+        return response
 
     def begin_stop(self):
         super().begin_stop()
@@ -339,15 +385,17 @@ class GraspExecutor(GuardedNode):
             cancel = lambda: handle.is_cancel_requested or self.stopping.is_set()  # noqa: E731
             if self._robot is not None:
                 tried = run_protocol(self._robot, candidate, self._orientation, self._rng,
-                                     try_index, ids, on_step, cancel, after_close=gate)
+                                     try_index, ids, on_step, cancel, after_close=gate,
+                                     verdict=self._ask_verdict if self._operator else None)
             else:
                 tried = run_try(world, kin, candidate, orientation_id=self._orientation,
                                 rng=self._rng, try_index=try_index, ids=ids, on_step=on_step,
                                 cancel=cancel, estimate_pose=self._estimate_pose,
-                                after_close=gate)
+                                after_close=gate,
+                                verdict=self._ask_verdict if self._operator else None)
             if tried.fault:
-                self.get_logger().warning(f'try {try_index + 1}: {tried.record.reason}: '
-                                          f'{tried.fault}')
+                self.get_logger().warning(f'try {try_index + 1}: {tried.record.reason} at '
+                                          f'{tried.record.last_step}: {tried.fault}')
             if not tried.cancelled:
                 predictions.append(predicted())
                 writer.write_try(tried.record, tried.stream)

@@ -17,3 +17,11 @@ MARKERS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, durability=Durabili
                      history=HistoryPolicy.KEEP_LAST, depth=10)
 #: Everything else: the ROS default (reliable, volatile, keep last 10).
 DEFAULT = MARKERS
+#: Robot feedback the executor's ros backend reads (joint states at 100+ Hz, the tracked pose
+#: while a try runs): best effort, keep last 10, like rclpy's sensor-data profile. Best effort
+#: matches reliable publishers too; over a reliable connection one lost sample held every later
+#: one back until it was repaired: gaps of 0.25-1.4 s in 120 Hz joint states from sim_driver
+#: on this machine, while the driver ticked on time.
+FEEDBACK = QoSProfile(reliability=ReliabilityPolicy.BEST_EFFORT,
+                      durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST,
+                      depth=10)

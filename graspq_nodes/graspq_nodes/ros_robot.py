@@ -28,6 +28,7 @@ this project installs), tf.
 
 from dataclasses import dataclass
 import threading
+import time
 
 from geometry_msgs.msg import PoseStamped
 import numpy as np
@@ -42,16 +43,26 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from graspq_core.closure import ClosureSettings, read_grasp
 from graspq_core.closure.drive import close_hand, keep_squeezing
 from graspq_core.errors import InputError
-from graspq_core.execution.feasibility import feasible
+from graspq_core.execution.feasibility import feasible, translate_z
 from graspq_core.execution.robot import Robot, RobotFault
 from graspq_core.simulation.mount import ARM_JOINTS
 from graspq_core.types import Pose
-from graspq_nodes import names
+from graspq_nodes import names, qos
 
 #: s a free-space move takes at least (a zero-length trajectory is refused by controllers)
 MIN_MOVE = 0.2
 #: s the hand is left to follow the arm after a free-space move
 AFTER_MOVE = 0.1
+#: s between joint states past which the robot's feedback is reported late (a warning)
+LATE_FEEDBACK = 0.25
+#: m a free-space detour rises above its start or goal
+VIA_HEIGHT = 0.15
+#: rad between the checked configurations of a free-space segment
+PATH_STEP = 0.02
+#: m the swept robot keeps from the object on free-space moves
+PATH_CLEARANCE = 0.003
+#: m the swept robot may sink into the table model (its own collision shapes touch it)
+TABLE_PENETRATION = 0.001
 #: joint-state periods from a hand command to the joint states that show it (publish, the
 #: driver's next control tick, its joint states), allowed for in the closing rule's lag test
 COMMAND_LATENCY_PERIODS = 3
@@ -72,6 +83,10 @@ class RosRobotSettings:
     joint_tolerance : float, rad: a joint within this of its goal has arrived
     velocity_scale : float in (0, 1], share of the URDF velocity limits free-space moves use
     hand_workspace_min, hand_workspace_max : (3,) float, m, world box the hand base stays in
+    held_margin : float, m, added to the distance within which a lifted object still counts as
+        touching the hand: here the distance is inferred from the tracked pose and the joint
+        states' forward kinematics (the hand trails its flange by 2.5 mm at the end of the
+        lift in the simulation; trackers err by millimetres), not measured
     """
 
     joint_states_topic: str = '/joint_states'
@@ -87,11 +102,14 @@ class RosRobotSettings:
     velocity_scale: float = 0.5
     hand_workspace_min: tuple = (-1.5, -1.5, 0.0)
     hand_workspace_max: tuple = (1.5, 1.5, 2.0)
+    held_margin: float = 0.005
 
     def validate(self):
         if self.hand_command not in ('trajectory', 'forward'):
             raise InputError(f"hand_command must be 'trajectory' or 'forward', not "
                              f'{self.hand_command!r}')
+        if not 0 <= float(self.held_margin) <= 0.05:
+            raise InputError(f'held_margin must be in [0, 0.05] m, got {self.held_margin}')
         for name in ('feedback_timeout', 'motion_timeout', 'pose_timeout', 'joint_tolerance'):
             value = float(getattr(self, name))
             if not np.isfinite(value) or not 0 < value <= 600:
@@ -155,11 +173,13 @@ class RosRobot(Robot):
         self._commanded = None     # (7,) the arm's last commanded goal
         self._q_open = None
         self._missing_names = None
+        self._received = None      # monotonic time of the last joint state
         self._vmax = _velocity_limits(kin)
         self._subs = [
             node.create_subscription(JointState, settings.joint_states_topic, self._on_joints,
-                                     50),
-            node.create_subscription(PoseStamped, names.OBJECT_POSE, self._on_tracked, 10)]
+                                     qos.FEEDBACK),
+            node.create_subscription(PoseStamped, names.OBJECT_POSE, self._on_tracked,
+                                     qos.FEEDBACK)]
         self._arm_pub = node.create_publisher(JointTrajectory, settings.arm_command_topic, 10)
         if settings.hand_command == 'trajectory':
             self._hand_pub = node.create_publisher(JointTrajectory, settings.hand_command_topic, 10)
@@ -212,6 +232,10 @@ class RosRobot(Robot):
         if not (np.isfinite(arm).all() and np.isfinite(hand).all()):
             return
         t = Time.from_msg(msg.header.stamp).nanoseconds * 1e-9
+        now = time.monotonic()
+        if self._received is not None and now - self._received > LATE_FEEDBACK:
+            self.node.get_logger().warning(f'joint states {now - self._received:.2f} s apart')
+        self._received = now
         with self._cond:
             self._count += 1
             self._joint = _JointSample(t, arm, hand, self._count)
@@ -257,7 +281,8 @@ class RosRobot(Robot):
                     names = self._missing_names
                     extra = f' (joint states lack {", ".join(names[:3])})' if names else ''
                     raise RobotFault('robot_timeout', f'no joint states on '
-                                     f'{self.settings.joint_states_topic} for {timeout:g} s{extra}')
+                                     f'{self.settings.joint_states_topic} for {timeout:g} s '
+                                     f'during {what}{extra}')
 
     def _latest(self):
         sample = self._joint
@@ -329,12 +354,66 @@ class RosRobot(Robot):
         return feasible(self.shadow, self.kin, grasp, preshape, lift=lift)
 
     def move_joints(self, q):
+        """A free-space move to ``q`` (7,): straight in joint space when the swept robot stays
+        clear of the object and the table in the shadow world, else through poses raised
+        :data:`VIA_HEIGHT` above the start and / or the goal (the ``sim`` backend teleports
+        here; a real arm has to get there)."""
         q = np.asarray(q, float)
-        now = self._latest()
-        duration = max(float(np.max(np.abs(q - now.arm) / (self.settings.velocity_scale
-                                                            * self._vmax))), MIN_MOVE)
-        self._follow([q], [duration], 'the free-space move')
+        start = self._latest().arm
+        points = self._free_path(start, q)
+        times, t, previous = [], 0.0, start
+        for p in points:
+            t += max(float(np.max(np.abs(p - previous) / (self.settings.velocity_scale
+                                                         * self._vmax))), MIN_MOVE)
+            times.append(t)
+            previous = p
+        self._follow(points, times, 'the free-space move')
         self.wait(AFTER_MOVE)
+
+    def _free_path(self, start, goal):
+        """Joint waypoints from ``start`` to ``goal`` (the last one) whose straight segments keep
+        the robot clear; RobotFault('motion_refused') when none of the detours is."""
+        self._sync_shadow()
+        raised = {}
+
+        def up(which):
+            if which not in raised:   # IK only when the straight path is blocked
+                raised[which] = self._raised(start if which == 'start' else goal)
+            return raised[which]
+
+        try:
+            for detour in ((), ('goal',), ('start',), ('start', 'goal')):
+                via = [up(which) for which in detour]
+                if any(v is None for v in via):
+                    continue
+                points = via + [goal]
+                legs = zip([start] + points[:-1], points)
+                if all(self._segment_clear(a, b) for a, b in legs):
+                    return points
+        finally:
+            self._sync_shadow()
+        raise RobotFault('motion_refused', 'no free-space path clear of the object and the '
+                         'table (straight, or through poses raised '
+                         f'{VIA_HEIGHT * 100:.0f} cm)')
+
+    def _raised(self, q):
+        target = translate_z(VIA_HEIGHT) @ self.kin.fk(q)
+        solution, ok, _ = self.kin.solve(target, q)
+        return np.asarray(solution, float) if ok else None
+
+    def _segment_clear(self, a, b):
+        """The straight joint segment ``a`` -> ``b`` keeps the robot clear; a segment that starts
+        in contact (the hand just opened around the object) may leave it, not come back."""
+        n = max(int(np.ceil(np.max(np.abs(b - a)) / PATH_STEP)), 1)
+        leaving = True
+        for s in np.linspace(0.0, 1.0, n + 1):
+            self.shadow.set_arm((1 - s) * a + s * b, teleport_hand=True)
+            blocked = self.shadow.robot_touches(self.shadow.object_body, PATH_CLEARANCE) or \
+                self.shadow.robot_touches(self.shadow.table, -TABLE_PENETRATION)
+            if blocked and not leaving:
+                return False
+            leaving = leaving and blocked
+        return True
 
     def move_line(self, start, goal, duration, watch=None, seed=None):
         """As :meth:`Robot.move_line`, timed by ``duration`` (s); the IK starts from ``seed``
@@ -407,6 +486,8 @@ class RosRobot(Robot):
         return self._latest().arm.copy()
 
     def touches(self, what, distance=0.0, hand_only=False):
+        if hand_only:   # the held check (the protocol's only hand-only question)
+            distance = float(distance) + float(self.settings.held_margin)
         self._sync_shadow()
         body = {'object': self.shadow.object_body, 'table': self.shadow.table}[what]
         return self.shadow.robot_touches(body, distance, hand_only)
@@ -472,6 +553,10 @@ class RosRobot(Robot):
         steps, info = close_hand(remote, self._latest().hand, settings)
         keep_squeezing(remote, info)
         info['steps'] = steps
+        # the grasp is read with the object where it is after the closing, not where it was
+        # tracked while the fingers were still moving it
+        if self._fresh_pose(self.clock) is None:
+            raise RobotFault('robot_timeout', 'tracking lost: no object pose after the closing')
         return info
 
     def _period(self):
@@ -592,6 +677,9 @@ def declare_settings(node):
                                             list(d.hand_workspace_min),
                                             'ros backend: box the hand base stays in, lower '
                                             'corner in world, m', **ro)),
+        'held_margin': declare(node, 'held_margin', d.held_margin,
+                               'ros backend: m added to the distance within which a lifted '
+                               'object still touches the hand (model error)', **ro),
         'hand_workspace_max': tuple(declare(node, 'hand_workspace_max',
                                             list(d.hand_workspace_max),
                                             'ros backend: box the hand base stays in, upper '

@@ -45,9 +45,10 @@ Interfaces (names as given by the parameters; the defaults are the ros2_control 
 
 Clock: the driver's time is the simulation's, ``t0 + world.sim_time``, with ``t0`` chosen so that
 it equals the wall time when the control loop starts. Every message is stamped with it; nodes with
-``use_sim_time`` follow ``/clock``. The tick timer's period is ``k * dt / real_time_factor`` of
-wall time; a tick that takes longer simply slows the simulation down. One lock serialises
-everything that touches pybullet (ticks, commands, placing).
+``use_sim_time`` follow ``/clock``. The control loop (a thread of its own) ticks every
+``k * dt / real_time_factor`` s of wall time; when the machine cannot keep up, the simulation
+slows down (a warning past 0.25 s late). One lock serialises everything that touches pybullet
+(ticks, commands, placing).
 
 Parameters: see ``ros2 param describe``; all read-only except ``orientation_id`` and
 ``publish_joint_states`` (fault injection: while false the driver simulates but publishes no
@@ -94,6 +95,9 @@ CLOCK_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST,
                        depth=1)
 
+
+#: s between control ticks past which the driver says it is late
+LATE_TICK = 0.25
 
 class Segments:
     """A piecewise-linear trajectory: ``points`` (m, n) reached at ``times`` (m,), driver (sim)
@@ -272,8 +276,15 @@ class SimDriver(GuardedNode):
                              callback_group=MutuallyExclusiveCallbackGroup())
         # the driver's clock reads the wall time when the loop starts
         self._t0_ns = time.time_ns() - int(round(self.world.sim_time * 1e9))
-        self._timer = self.guarded_timer(self._k * self.world.dt / self._rtf, self._tick,
-                                         callback_group=MutuallyExclusiveCallbackGroup())
+        # The control loop is a thread of its own, not an rclpy timer: on the multi-threaded
+        # executor, with commands arriving at 120 Hz, the timer fired up to 1.8 s late
+        # (0.3-1.8 s stalls, 24 in 60 s) on an idle 2-core machine; a loop on a monotonic
+        # schedule keeps the period
+        self._period = self._k * self.world.dt / self._rtf
+        self._loop_stop = threading.Event()
+        self._loop = threading.Thread(target=self._control_loop, daemon=True,
+                                      name='sim_driver_control')
+        self._loop.start()
         self.get_logger().info(
             f'{self.world.obj.id} ({variant}) + {hand}: {self._k} steps of '
             f'{self.world.dt * 1e3:.3g} ms per tick, '
@@ -477,6 +488,21 @@ class SimDriver(GuardedNode):
             w.mhand.command(self._hand_targets, self._hand_forces)
             self._hand_dirty = False
 
+    def _control_loop(self):
+        tick = self.guarded('control loop', self._tick)
+        due = time.monotonic()
+        while not self._loop_stop.is_set() and not self.stopping.is_set():
+            tick()
+            due += self._period
+            now = time.monotonic()
+            if now - due > LATE_TICK:
+                # overloaded: say so, and go on from now (the simulation slows down; its
+                # clock, which stamps everything, stays consistent)
+                self.get_logger().warning(f'control loop {now - due:.2f} s late (the machine '
+                                          'is overloaded)')
+                due = now
+            self._loop_stop.wait(max(due - now, 0.0))
+
     def _tick(self):
         with self._lock:
             w = self.world
@@ -549,10 +575,15 @@ class SimDriver(GuardedNode):
             f'[{", ".join(f"{v:.4f}" for v in p.quaternion)}] in world')
         return response
 
+    def stop_control_loop(self):
+        """Stop ticking (the node keeps its world; tests tick it by hand)."""
+        loop = getattr(self, '_loop', None)
+        if loop is not None:
+            self._loop_stop.set()
+            loop.join(5.0)
+
     def close(self):
-        timer = getattr(self, '_timer', None)
-        if timer is not None:
-            timer.cancel()
+        self.stop_control_loop()
         world = getattr(self, 'world', None)
         if world is not None:
             with self._lock:

@@ -240,3 +240,32 @@ def test_a_robot_fault_ends_the_try_not_valid_after_a_halt(power, after, step):
     again = run_protocol(SimRobot(scene.world, scene.kin), cand, orientation,
                          np.random.default_rng(0))
     assert again.record.score == 'SUCCESS'
+
+
+@pytest.mark.parametrize('said, expected', [(None, ('SUCCESS', 'ok', 'RETURN')),
+                                            ('SUCCESS', ('SUCCESS', 'ok', 'RETURN')),
+                                            ('FAIL', ('FAIL', 'operator_fail', 'HOLD')),
+                                            ('UNKNOWN', ('UNKNOWN', 'operator_not_valid', 'HOLD'))])
+def test_the_operators_verdict_overrules_the_judged_hold(power, said, expected):
+    scene, cand, orientation = power
+    asked = []
+
+    def verdict(record):
+        asked.append(record.score)
+        return said
+
+    result = _try(scene, cand, orientation, 0, record_stream=False, verdict=verdict)
+    record = result.record
+    assert (record.score, record.reason, record.last_step) == expected
+    assert asked == ['SUCCESS']            # asked once, with the judgement so far
+    if said in ('FAIL', 'UNKNOWN'):        # let go where it is: no place, no return
+        assert result.steps[-2:] == ['HOLD', 'OPEN']
+
+
+def test_no_verdict_is_asked_before_the_lift(power):
+    scene, _, orientation = power
+    cand = top_down_candidate(scene.world, orientation, standoff=0.15)
+    asked = []
+    record = _try(scene, cand, orientation, 0, record_stream=False,
+                  verdict=lambda r: asked.append(r) or 'SUCCESS').record
+    assert record.reason == 'no_contact_on_close' and not asked

@@ -11,6 +11,7 @@ RETURN for a try that ran through) and a reason code from :data:`REASONS`. The s
 import numpy as np
 
 from graspq_core import constants
+from graspq_core.errors import InputError
 from graspq_core.execution.feasibility import feasible
 from graspq_core.execution.protocol import steps
 from graspq_core.execution.protocol.reasons import REASONS
@@ -30,7 +31,8 @@ SCORED_STEPS = (('INITIAL_POSE', steps.initial_pose), ('ESTIMATE_POSE', steps.es
 
 
 def run_try(world, kin, candidate, orientation_id=0, rng=None, try_index=0, ids=None,
-            on_step=None, cancel=None, record_stream=True, estimate_pose=None, after_close=None):
+            on_step=None, cancel=None, record_stream=True, estimate_pose=None, after_close=None,
+            verdict=None):
     """Run the ten-step protocol once in the simulated world.
 
     Parameters
@@ -38,19 +40,19 @@ def run_try(world, kin, candidate, orientation_id=0, rng=None, try_index=0, ids=
     world : simulation.world.World
     kin : execution.arm.ArmKinematics of the same robot
     candidate, orientation_id, rng, try_index, ids, on_step, cancel, record_stream,
-    estimate_pose, after_close : as :func:`run_protocol`
+    estimate_pose, after_close, verdict : as :func:`run_protocol`
 
     Returns
     -------
     TryResult
     """
     return run_protocol(SimRobot(world, kin), candidate, orientation_id, rng, try_index, ids,
-                        on_step, cancel, record_stream, estimate_pose, after_close)
+                        on_step, cancel, record_stream, estimate_pose, after_close, verdict)
 
 
 def run_protocol(robot, candidate, orientation_id=0, rng=None, try_index=0, ids=None,
                  on_step=None, cancel=None, record_stream=True, estimate_pose=None,
-                 after_close=None):
+                 after_close=None, verdict=None):
     """Run the ten-step protocol once on a robot.
 
     Parameters
@@ -72,6 +74,11 @@ def run_protocol(robot, candidate, orientation_id=0, rng=None, try_index=0, ids=
         grasp as closed (contacts, joints, metrics); True releases the object instead of lifting
         it and ends the try Not valid (``predicted_to_fail``): the post-closure model saving
         robot time
+    verdict : callable(ExperimentalGrasp) -> 'SUCCESS' | 'FAIL' | 'UNKNOWN' | None, or None:
+        the operator's verdict, asked when the outcome is judged (after the hold, or when the
+        object is lost on the lift or the hold); a verdict whose score differs from the judgement
+        overrules it (``operator_success``, ``operator_fail``, ``operator_not_valid``); None (no
+        verdict in time) keeps the judgement
 
     Returns
     -------
@@ -84,7 +91,7 @@ def run_protocol(robot, candidate, orientation_id=0, rng=None, try_index=0, ids=
     if record_stream:
         stream = robot.start_stream(float(robot.cfg.protocol.record_rate), stream_rng)
     try:
-        return _run(robot, state, on_step, cancel, estimate_pose, stream, after_close)
+        return _run(robot, state, on_step, cancel, estimate_pose, stream, after_close, verdict)
     finally:
         robot.stop_stream()
 
@@ -114,7 +121,26 @@ def _disturbance_on(cfg):
     return bool(d is not None and d.enabled)
 
 
-def _run(robot, state, on_step, cancel, estimate_pose, stream, after_close=None):
+#: steps whose failure is a judgement of the hold (an operator may overrule it)
+JUDGED = ('LIFT', 'HOLD', 'DISTURB')
+#: the reason an operator's verdict gives a try whose score it changes
+OVERRULED = {'SUCCESS': 'operator_success', 'FAIL': 'operator_fail',
+             'UNKNOWN': 'operator_not_valid'}
+
+
+def _overrule(verdict, record, reason):
+    """The reason after the operator's verdict on a try judged ``reason``."""
+    if verdict is None:
+        return reason
+    said = verdict(record)
+    if said is None or said == REASONS[reason][0]:
+        return reason
+    if said not in OVERRULED:
+        raise InputError(f"a verdict is 'SUCCESS', 'FAIL' or 'UNKNOWN', not {said!r}")
+    return OVERRULED[said]
+
+
+def _run(robot, state, on_step, cancel, estimate_pose, stream, after_close=None, verdict=None):
     record = state.record
 
     def enter(name):
@@ -147,6 +173,8 @@ def _run(robot, state, on_step, cancel, estimate_pose, stream, after_close=None)
             finished.fault = str(fault)
             return finished
         if reason is not None:
+            if name in JUDGED:
+                reason = _overrule(verdict, record, reason)
             if state.holding:  # failed with the object in the hand: let it go
                 state.decided = True
                 steps.release(robot, state, enter, place=False)
@@ -158,11 +186,16 @@ def _run(robot, state, on_step, cancel, estimate_pose, stream, after_close=None)
             enter('DISTURB')
             reason = steps.disturb(robot, state)
             if reason is not None:
+                reason = _overrule(verdict, record, reason)
                 steps.release(robot, state, enter, place=False)
                 return finish(reason, 'DISTURB')
             name = 'DISTURB'
         if name in ('HOLD', 'DISTURB'):
             record.score, record.reason, record.last_step = 'SUCCESS', 'ok', name
+            reason = _overrule(verdict, record, 'ok')
+            if reason != 'ok':
+                steps.release(robot, state, enter, place=False)
+                return finish(reason, name)
         if cancel is not None and cancel():
             if state.holding:
                 steps.release(robot, state, enter, place=True)

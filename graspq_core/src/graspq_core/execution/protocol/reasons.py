@@ -25,6 +25,11 @@ REASONS = {
     'robot_timeout': ('UNKNOWN', 'the robot stopped reporting (joint states or the tracked pose '
                                  'missing for longer than the timeout) or a motion did not '
                                  'arrive in time: the arm was stopped and the hand opened'),
+    'operator_success': ('SUCCESS', "the operator's verdict: held, although the tracked pose said "
+                                    'it was lost'),
+    'operator_fail': ('FAIL', "the operator's verdict: not held, although the tracked pose said "
+                              'it was'),
+    'operator_not_valid': ('UNKNOWN', "the operator's verdict: the try does not count"),
     'motion_refused': ('UNKNOWN', 'a motion was refused: over the joint velocity limits, '
                                   'outside the workspace box, or rejected by the robot'),
 }
