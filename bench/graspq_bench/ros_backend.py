@@ -34,6 +34,9 @@ def add_arguments(p):
     p.add_argument('--grasps', type=int, default=10, help='reachable ranked grasps executed')
     p.add_argument('--candidates', type=int, default=80, help='generated before ranking')
     p.add_argument('--seed', type=int, default=3)
+    p.add_argument('--noisy-tries', type=int, default=5,
+                   help='sim-backend tries per grasp under the default noise, to tell stable '
+                        'grasps (all tries alike) from marginal ones')
     p.add_argument('--namespace', default='/graspq_bench_ros')
     p.add_argument('--out', default='bench/ros_backend', help='folder; the files are named '
                    'after the object and hand')
@@ -51,6 +54,23 @@ def _ranked(args):
     ranking = pipeline.rank_detailed(args.object, args.hand, load_default_predictor(), 1 << 30,
                                      0.0, args.candidates, args.seed, pose, mass)
     return [g.candidate for g in ranking.ranked][:args.grasps]
+
+
+def _noisy_rates(args, candidates):
+    """Success share of ``--noisy-tries`` sim-backend tries per grasp under the default noise."""
+    from graspq_core.execution.arm import ArmKinematics
+    from graspq_core.execution.protocol import run_try
+    from graspq_core.objects import load_object
+    from graspq_core.simulation.world import World
+    world = World.create(load_object(args.object, variant='light'), args.hand)
+    kin = ArmKinematics(world.urdf_path, world.cfg.arm)
+    try:
+        return [float(np.mean([run_try(world, kin, c, 0, np.random.default_rng([7, k]), k,
+                                       record_stream=False).record.score == 'SUCCESS'
+                               for k in range(args.noisy_tries)])) for c in candidates]
+    finally:
+        kin.close()
+        world.close()
 
 
 def _sim(args, candidates):
@@ -167,15 +187,23 @@ def run(args):
     tmp = tempfile.mkdtemp(prefix='graspq_bench_ros_')
     sim = _sim(args, candidates)
     ros = _ros(args, candidates, tmp)
+    rates = _noisy_rates(args, candidates) if args.noisy_tries > 0 else [float('nan')] * len(sim)
     same = [a['reason'] == b['reason'] for a, b in zip(sim, ros)]
+    same_score = [a['score'] == b['score'] for a, b in zip(sim, ros)]
+    stable = [r in (0.0, 1.0) for r in rates]
     figures = {
         'object': args.object, 'hand': args.hand, 'grasps': len(candidates),
+        'noisy_tries': args.noisy_tries,
         'same_reason_share': float(np.mean(same)),
+        'same_score_share': float(np.mean(same_score)),
+        'stable_grasps': int(sum(stable)),
+        'same_reason_share_stable': float(np.mean([s for s, k in zip(same, stable) if k]))
+        if any(stable) else float('nan'),
         'sim_wall_s_per_try': float(np.mean([s['wall_s'] for s in sim])),
         'ros_wall_s_per_goal': float(np.mean([r['wall_s'] for r in ros])),
         'protocol_robot_s_per_try': float(np.mean([s['robot_s'] for s in sim])),
-        'tries': [{'candidate_id': c.id, 'sim': s, 'ros': r}
-                  for c, s, r in zip(candidates, sim, ros)],
+        'tries': [{'candidate_id': c.id, 'sim': s, 'ros': r, 'sim_noisy_success': n}
+                  for c, s, r, n in zip(candidates, sim, ros, rates)],
         'logs': tmp}
     figures['ros_over_sim'] = figures['ros_wall_s_per_goal'] / figures['sim_wall_s_per_try']
     os.makedirs(args.out, exist_ok=True)
@@ -194,13 +222,17 @@ def _markdown(f):
     lines = ['# The ros backend against the sim backend (`graspq bench ros-backend`)', '',
              f"{f['grasps']} reachable ranked grasps of {f['object']} with {f['hand']}, one "
              'noise-free try each on both backends.', '',
-             f"Same reason code (and score): {f['same_reason_share']:.0%}. Wall time: sim "
+             f"Same reason code: {f['same_reason_share']:.0%}; same score: "
+             f"{f['same_score_share']:.0%}; same reason on the {f['stable_grasps']} stable grasps "
+             f"(the sim backend's {f['noisy_tries']} noisy tries all alike): "
+             f"{f['same_reason_share_stable']:.0%}. Wall time: sim "
              f"{f['sim_wall_s_per_try']:.2f} s per try; ros {f['ros_wall_s_per_goal']:.1f} s per "
              f"goal ({f['ros_over_sim']:.1f}x; the protocol itself lasts "
              f"{f['protocol_robot_s_per_try']:.1f} s of robot time, which the ros backend spends "
              'in real time).', '',
-             '| candidate | sim | ros | ros goal, s |', '| --- | --- | --- | --- |']
+             '| candidate | sim | ros | sim success under noise | ros goal, s |',
+             '| --- | --- | --- | --- | --- |']
     for t in f['tries']:
         lines.append(f"| {t['candidate_id']} | {t['sim']['reason']} | {t['ros']['reason']} | "
-                     f"{t['ros']['wall_s']:.1f} |")
+                     f"{t['sim_noisy_success']:.0%} | {t['ros']['wall_s']:.1f} |")
     return '\n'.join(lines) + '\n'

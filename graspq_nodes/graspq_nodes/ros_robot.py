@@ -64,8 +64,10 @@ PATH_CLEARANCE = 0.003
 #: m the swept robot may sink into the table model (its own collision shapes touch it)
 TABLE_PENETRATION = 0.001
 #: joint-state periods from a hand command to the joint states that show it (publish, the
-#: driver's next control tick, its joint states), allowed for in the closing rule's lag test
-COMMAND_LATENCY_PERIODS = 3
+#: driver's next control tick, its joint states: 1 on sim_driver, one more for a loaded
+#: machine), allowed for in the closing rule's lag test; 1 and 3 gave the same outcomes on the
+#: 12 grasps of ``graspq bench ros-backend``
+COMMAND_LATENCY_PERIODS = 2
 
 
 @dataclass
@@ -82,6 +84,8 @@ class RosRobotSettings:
     pose_timeout : float, s: a tracked pose older than this (robot clock) is lost tracking
     joint_tolerance : float, rad: a joint within this of its goal has arrived
     velocity_scale : float in (0, 1], share of the URDF velocity limits free-space moves use
+        (0.15: 1.5 rad/s on the pybullet iiwa model's 10 rad/s; at 5 rad/s a hand grazing the
+        object on the way home threw it 5 m)
     hand_workspace_min, hand_workspace_max : (3,) float, m, world box the hand base stays in
     held_margin : float, m, added to the distance within which a lifted object still counts as
         touching the hand: here the distance is inferred from the tracked pose and the joint
@@ -99,7 +103,7 @@ class RosRobotSettings:
     motion_timeout: float = 3.0
     pose_timeout: float = 1.0
     joint_tolerance: float = 0.01
-    velocity_scale: float = 0.5
+    velocity_scale: float = 0.15
     hand_workspace_min: tuple = (-1.5, -1.5, 0.0)
     hand_workspace_max: tuple = (1.5, 1.5, 2.0)
     held_margin: float = 0.005
@@ -303,7 +307,8 @@ class RosRobot(Robot):
 
     def start_try(self, orientation_id, q_open):
         self._q_open = np.asarray(q_open, float)
-        self.move_joints(np.asarray(self.cfg.arm.initial_joints, float))
+        # the object may be anywhere (or out of sight) until it is placed
+        self.move_joints(np.asarray(self.cfg.arm.initial_joints, float), track=False)
         self.set_hand(q_open)
         if self._place is not None:
             self._call_place()
@@ -353,7 +358,7 @@ class RosRobot(Robot):
         self._sync_shadow()
         return feasible(self.shadow, self.kin, grasp, preshape, lift=lift)
 
-    def move_joints(self, q):
+    def move_joints(self, q, track=True):
         """A free-space move to ``q`` (7,): straight in joint space when the swept robot stays
         clear of the object and the table in the shadow world, else through poses raised
         :data:`VIA_HEIGHT` above the start and / or the goal (the ``sim`` backend teleports
@@ -367,7 +372,7 @@ class RosRobot(Robot):
                                                          * self._vmax))), MIN_MOVE)
             times.append(t)
             previous = p
-        self._follow(points, times, 'the free-space move')
+        self._follow(points, times, 'the free-space move', track=track)
         self.wait(AFTER_MOVE)
 
     def _free_path(self, start, goal):
@@ -425,7 +430,7 @@ class RosRobot(Robot):
         self._follow(list(waypoints), list(times), 'the straight-line move', watch)
         return ok
 
-    def _follow(self, points, times, what, watch=None):
+    def _follow(self, points, times, what, watch=None, track=True):
         start = self._latest()
         self._check_motion(start.arm, points, times)
         msg = JointTrajectory(joint_names=list(self.arm_names))
@@ -453,7 +458,7 @@ class RosRobot(Robot):
                 i += 1
         # what follows a motion asks where the object is now: a pose tracked while the hand
         # was still moving lags it by the tracker's period (2 cm at the lift's 15 cm/s)
-        if self._fresh_pose(arrived.t) is None:
+        if track and self._fresh_pose(arrived.t) is None:
             raise RobotFault('robot_timeout', 'tracking lost: no object pose after '
                              f'{what} ({self.settings.pose_timeout:g} s)')
 

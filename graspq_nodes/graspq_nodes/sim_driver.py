@@ -598,7 +598,10 @@ def _pose(matrix):
 
 
 def main(args=None):
-    return run(SimDriver, args, threads=4)
+    # one executor thread: commands at 120 Hz are dispatched on time (on the multi-threaded
+    # executor they arrived up to a second late, and a closing hand lagged its targets); the
+    # control loop and place_object's wait for it are not executor callbacks
+    return run(SimDriver, args, threads=1)
 
 
 if __name__ == '__main__':

@@ -14,7 +14,8 @@ import threading
 import time
 
 import rclpy
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import (ExternalShutdownException, MultiThreadedExecutor,
+                              SingleThreadedExecutor)
 from rcl_interfaces.msg import ParameterDescriptor
 
 from graspq_core.errors import GraspqError
@@ -70,7 +71,10 @@ def run(node_factory, args=None, threads=None):
 
 
 def _spin_until_stopped(node, threads, stop, signals):
-    executor = MultiThreadedExecutor(num_threads=threads)
+    # one thread: rclpy's SingleThreadedExecutor, which dispatches high-rate topics on time (its
+    # multi-threaded one left 120 Hz commands and timers up to 1.8 s late here)
+    executor = SingleThreadedExecutor() if threads == 1 else \
+        MultiThreadedExecutor(num_threads=threads)
     executor.add_node(node)
     failure = []
 

@@ -39,3 +39,50 @@ def test_the_closing_rule_allows_for_the_command_round_trip():
         assert margin >= COMMAND_LATENCY_PERIODS / 120 * model.speed * 0.999
     finally:
         Robot.shadow.close()
+
+
+@pytest.fixture
+def offline_robot():
+    """A RosRobot on a node of its own context, with no robot on the graph: what it checks
+    before it sends anything."""
+    import rclpy
+    from graspq_core.execution.arm import ArmKinematics
+    from graspq_core.objects import load_object
+    from graspq_core.simulation.world import World
+    from graspq_nodes.ros_robot import RosRobot
+    context = rclpy.Context()
+    context.init()
+    node = rclpy.create_node('offline_robot_test', context=context)
+    world = World.create(load_object('bottle'), 'barrett')
+    kin = ArmKinematics(world.urdf_path, world.cfg.arm)
+    robot = RosRobot(node, world, kin, RosRobotSettings(hand_workspace_max=(1.5, 1.5, 0.9),
+                                                        feedback_timeout=0.3))
+    yield robot
+    robot.close()
+    kin.close()
+    world.close()
+    node.destroy_node()
+    context.try_shutdown()
+
+
+def test_motions_over_the_limits_are_refused_before_anything_is_sent(offline_robot):
+    from graspq_core.execution.robot import RobotFault
+    robot = offline_robot
+    q0 = np.asarray(robot.cfg.arm.initial_joints, float)
+    assert robot.kin.fk(q0)[2, 3] < 0.9
+    robot._check_motion(q0, [q0 + 0.05], [1.0])                  # slow and inside: fine
+    with pytest.raises(RobotFault, match='rad/s, over its limit') as fast:
+        robot._check_motion(q0, [q0 + 0.5], [0.01])               # 50 rad/s
+    with pytest.raises(RobotFault, match='workspace box') as high:
+        up = q0.copy()
+        up[3] += 0.8                                              # unfold the elbow: hand up
+        assert robot.kin.fk(up)[2, 3] > 0.9
+        robot._check_motion(q0, [up], [10.0])
+    assert fast.value.reason == high.value.reason == 'motion_refused'
+
+
+def test_no_joint_states_is_a_robot_timeout_that_says_what_is_missing(offline_robot):
+    from graspq_core.execution.robot import RobotFault
+    with pytest.raises(RobotFault, match='no joint states on /joint_states for 0.3 s') as lost:
+        offline_robot.wait(0.1)
+    assert lost.value.reason == 'robot_timeout'
