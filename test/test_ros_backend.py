@@ -110,10 +110,13 @@ def test_the_ros_backend_scores_a_grasp_as_the_sim_backend_does(rosb, name):
     feedback = []
     result = execute(rosb, goal_of(candidate), feedback=feedback, timeout=300)
     assert result.success, result.message
-    (try_,) = result.tries
-    assert try_.reason == expected[1], (try_.reason, expected)   # the reason fixes the score
-    steps = sorted(set(f.step.value for f in feedback))
-    assert [f.step.value for f in feedback] == sorted(f.step.value for f in feedback)
+    # a Not valid try is tried again (at most 3 times): each ends as the sim backend's did
+    assert result.tries and all(t.reason == expected[1] for t in result.tries), \
+        ([t.reason for t in result.tries], expected)              # the reason fixes the score
+    try_ = result.tries[0]
+    first = [f.step.value for f in feedback if f.try_index == 0]
+    steps = sorted(set(first))
+    assert first == sorted(first)
     # every step in order; a try the arm cannot reach ends at CHECK_FEASIBLE
     assert steps == (list(range(1, 11)) if expected[1] == 'ok' else [1, 2, 3]), steps
     assert bool(try_.contacts) == (expected[1] == 'ok') and try_.joints.name

@@ -81,7 +81,7 @@ class RosRobotSettings:
         try (``sim_driver``'s ``place_object``; '' on a real robot: an operator places it)
     feedback_timeout : float, s of wall time without a joint state that ends the try
     motion_timeout : float, s of the robot's clock a motion may take beyond its planned duration
-    pose_timeout : float, s: a tracked pose older than this (robot clock) is lost tracking
+    tracking_timeout : float, s: a tracked pose older than this (robot clock) is lost tracking
     joint_tolerance : float, rad: a joint within this of its goal has arrived
     velocity_scale : float in (0, 1], share of the URDF velocity limits free-space moves use
         (0.15: 1.5 rad/s on the pybullet iiwa model's 10 rad/s; at 5 rad/s a hand grazing the
@@ -101,7 +101,7 @@ class RosRobotSettings:
     place_service: str = ''
     feedback_timeout: float = 1.0
     motion_timeout: float = 3.0
-    pose_timeout: float = 1.0
+    tracking_timeout: float = 1.0
     joint_tolerance: float = 0.01
     velocity_scale: float = 0.15
     hand_workspace_min: tuple = (-1.5, -1.5, 0.0)
@@ -114,7 +114,7 @@ class RosRobotSettings:
                              f'{self.hand_command!r}')
         if not 0 <= float(self.held_margin) <= 0.05:
             raise InputError(f'held_margin must be in [0, 0.05] m, got {self.held_margin}')
-        for name in ('feedback_timeout', 'motion_timeout', 'pose_timeout', 'joint_tolerance'):
+        for name in ('feedback_timeout', 'motion_timeout', 'tracking_timeout', 'joint_tolerance'):
             value = float(getattr(self, name))
             if not np.isfinite(value) or not 0 < value <= 600:
                 raise InputError(f'{name} must be in (0, 600], got {value}')
@@ -316,7 +316,7 @@ class RosRobot(Robot):
         pose = self._fresh_pose(self.clock)
         if pose is None:
             raise RobotFault('no_pose_estimate', 'no tracked pose of the object after it was '
-                             f'placed ({self.settings.pose_timeout:g} s)')
+                             f'placed ({self.settings.tracking_timeout:g} s)')
         return pose
 
     def _call_place(self):
@@ -339,13 +339,13 @@ class RosRobot(Robot):
             ok = self._cond.wait_for(
                 lambda: self._stopping() or (self._tracked is not None
                                              and self._tracked[0] >= after - 1e-9),
-                float(self.settings.pose_timeout) + float(self.settings.feedback_timeout))
+                float(self.settings.tracking_timeout) + float(self.settings.feedback_timeout))
             return self._tracked[1].copy() if ok and not self._stopping() else None
 
     def object_pose(self):
         tracked = self._tracked
         now = self.clock
-        if tracked is None or now - tracked[0] > float(self.settings.pose_timeout):
+        if tracked is None or now - tracked[0] > float(self.settings.tracking_timeout):
             age = 'none' if tracked is None else f'{now - tracked[0]:.2f} s old'
             raise RobotFault('robot_timeout', f'tracking lost: the latest object pose is {age}')
         return tracked[1].copy()
@@ -460,7 +460,7 @@ class RosRobot(Robot):
         # was still moving lags it by the tracker's period (2 cm at the lift's 15 cm/s)
         if track and self._fresh_pose(arrived.t) is None:
             raise RobotFault('robot_timeout', 'tracking lost: no object pose after '
-                             f'{what} ({self.settings.pose_timeout:g} s)')
+                             f'{what} ({self.settings.tracking_timeout:g} s)')
 
     def _check_motion(self, q0, points, times):
         previous, t_prev = np.asarray(q0, float), 0.0
@@ -645,49 +645,38 @@ def _velocity_limits(kin):
 
 
 
+#: The executor parameters of the ros backend: RosRobotSettings field -> its description.
+PARAMETERS = {
+    'joint_states_topic': 'sensor_msgs/JointState of arm and hand',
+    'arm_command_topic': "the arm's joint_trajectory_controller command topic "
+                         '(trajectory_msgs/JointTrajectory)',
+    'hand_command': "'trajectory' (JointTrajectory, effort = torque limit) or 'forward' "
+                    '(Float64MultiArray of positions)',
+    'hand_command_topic': "the hand's JointTrajectory command topic",
+    'hand_forward_topic': "the hand's forward command topic",
+    'place_service': "std_srvs/Trigger that puts the object in its resting pose before each try "
+                     "('' = none: the object rests on the table when the goal arrives)",
+    'feedback_timeout': 's without joint states that end a try',
+    'motion_timeout': 's a motion may take beyond its planned duration',
+    'tracking_timeout': 's after which the tracked pose counts as lost',
+    'joint_tolerance': 'rad, a joint this close to its goal arrived',
+    'velocity_scale': 'share of the URDF velocity limits for free-space moves',
+    'held_margin': 'm added to the distance within which a lifted object still touches the hand '
+                   '(model error)',
+    'hand_workspace_min': 'box the hand base stays in, lower corner in world, m',
+    'hand_workspace_max': 'box the hand base stays in, upper corner in world, m',
+}
+
+
 def declare_settings(node):
-    """Declare the ``ros`` backend's parameters on ``node``; returns RosRobotSettings."""
+    """Declare the ros backend's parameters (:data:`PARAMETERS`, read-only) on ``node``;
+    returns RosRobotSettings."""
     from graspq_nodes.spin import declare
-    d = RosRobotSettings()
-    ro = {'read_only': True}
-    values = {
-        'joint_states_topic': declare(node, 'joint_states_topic', d.joint_states_topic,
-                                      'ros backend: sensor_msgs/JointState of arm and hand', **ro),
-        'arm_command_topic': declare(node, 'arm_command_topic', d.arm_command_topic,
-                                     "ros backend: the arm's joint_trajectory_controller command "
-                                     'topic (trajectory_msgs/JointTrajectory)', **ro),
-        'hand_command': declare(node, 'hand_command', d.hand_command,
-                                "ros backend: 'trajectory' (JointTrajectory, effort = torque "
-                                "limit) or 'forward' (Float64MultiArray of positions)", **ro),
-        'hand_command_topic': declare(node, 'hand_command_topic', d.hand_command_topic,
-                                      "ros backend: the hand's JointTrajectory command topic", **ro),
-        'hand_forward_topic': declare(node, 'hand_forward_topic', d.hand_forward_topic,
-                                      "ros backend: the hand's forward command topic", **ro),
-        'place_service': declare(node, 'place_service', d.place_service,
-                                 'ros backend: std_srvs/Trigger that puts the object in its '
-                                 "resting pose before each try ('' = an operator does)", **ro),
-        'feedback_timeout': declare(node, 'feedback_timeout', d.feedback_timeout,
-                                    'ros backend: s without joint states that end a try', **ro),
-        'motion_timeout': declare(node, 'motion_timeout', d.motion_timeout,
-                                  'ros backend: s a motion may take beyond its planned duration',
-                                  **ro),
-        'pose_timeout': declare(node, 'tracking_timeout', d.pose_timeout,
-                                'ros backend: s after which the tracked pose counts as lost', **ro),
-        'joint_tolerance': declare(node, 'joint_tolerance', d.joint_tolerance,
-                                   'ros backend: rad, a joint this close to its goal arrived', **ro),
-        'velocity_scale': declare(node, 'velocity_scale', d.velocity_scale,
-                                  'ros backend: share of the URDF velocity limits for free-space '
-                                  'moves', **ro),
-        'hand_workspace_min': tuple(declare(node, 'hand_workspace_min',
-                                            list(d.hand_workspace_min),
-                                            'ros backend: box the hand base stays in, lower '
-                                            'corner in world, m', **ro)),
-        'held_margin': declare(node, 'held_margin', d.held_margin,
-                               'ros backend: m added to the distance within which a lifted '
-                               'object still touches the hand (model error)', **ro),
-        'hand_workspace_max': tuple(declare(node, 'hand_workspace_max',
-                                            list(d.hand_workspace_max),
-                                            'ros backend: box the hand base stays in, upper '
-                                            'corner in world, m', **ro)),
-    }
+    defaults = RosRobotSettings()
+    values = {}
+    for name, description in PARAMETERS.items():
+        default = getattr(defaults, name)
+        value = declare(node, name, list(default) if isinstance(default, tuple) else default,
+                        f'ros backend: {description}', read_only=True)
+        values[name] = tuple(value) if isinstance(default, tuple) else value
     return RosRobotSettings(**values).validate()
