@@ -100,10 +100,14 @@ def test_action_feedback_and_result(caller):
     assert result.success and result.cluster_label.value == GraspClass.ROBUST
     assert [t.try_id for t in result.tries] == ['c7-t0', 'c7-t1']
     assert all(t.score.value == GraspOutcome.SUCCESS for t in result.tries)
-    # feedback and result travel on their own topics: the last feedback may come after the result
-    caller.until(lambda: len(feedback) >= 20, 10)
+    # Feedback travels on a topic of its own. rclpy (Jazzy) handles a result taken in the same
+    # wait as a feedback first and then forgets the goal's feedback callback
+    # (ActionClient._remove_pending_result_request), so the feedback published just before
+    # the result can be dropped on the client side; every earlier one arrives, in order.
+    caller.until(lambda: len(feedback) >= 20, 2)
     steps = [(f.try_index, f.step.value) for f in feedback]
-    assert steps == [(t, s) for t in range(2) for s in range(1, 11)]
+    expected = [(t, s) for t in range(2) for s in range(1, 11)]
+    assert steps == expected[:len(steps)] and len(steps) >= len(expected) - 1
 
 
 def test_action_cancel(caller):
