@@ -117,8 +117,12 @@ def test_the_ros_backend_scores_a_grasp_as_the_sim_backend_does(rosb, name):
     first = [f.step.value for f in feedback if f.try_index == 0]
     steps = sorted(set(first))
     assert first == sorted(first)
-    # every step in order; a try the arm cannot reach ends at CHECK_FEASIBLE
-    assert steps == (list(range(1, 11)) if expected[1] == 'ok' else [1, 2, 3]), steps
+    # every step in order; a try the arm cannot reach ends at CHECK_FEASIBLE. rclpy's action
+    # client may drop the feedback sent just before the result (test_interfaces says why), so a
+    # goal's very last step may be missing
+    full = list(range(1, 11)) if expected[1] == 'ok' else [1, 2, 3]
+    last_try = len(result.tries) == 1
+    assert steps == full or (last_try and steps == full[:-1]), steps
     assert bool(try_.contacts) == (expected[1] == 'ok') and try_.joints.name
     metadata = open(os.path.join(result.bag_path, 'metadata.yaml')).read()
     assert 'graspq_backend: ros' in metadata
@@ -155,7 +159,9 @@ def test_cancel_mid_lift_opens_the_hand(rosb):
                      cancel_when=lambda: any(f.step.value == 6 for f in feedback), timeout=300)
     assert rosb['last_status'] == 5, result.message  # CANCELED
     steps = [f.step.value for f in feedback]
-    assert 9 in steps and 10 not in steps, steps      # released (OPEN), no RETURN
+    # no RETURN; the release is read off the joint states below (the feedback of OPEN, sent
+    # just before the result, may be dropped by rclpy's action client)
+    assert 10 not in steps, steps
     joints = []
     sub = rosb['node'].create_subscription(JointState, '/joint_states', joints.append, 10)
     assert wait_for(lambda: joints, 10)
@@ -178,7 +184,8 @@ def test_the_operator_overrules_a_held_try_and_a_verdict_nobody_asked_for_is_ref
     feedback = []
     handle = action.send(goal_of(noise_free_candidates()['top-down']), feedback, 30)
     assert handle is not None and handle.accepted
-    assert action.until(lambda: any(f.step.value == 7 for f in feedback), 120)   # HOLD
+    assert action.until(lambda: any(f.step.value == 7 for f in feedback), 120), \
+        [(f.try_index, f.step.value) for f in feedback]   # HOLD
     said = None
     for _ in range(100):   # the verdict is asked once the 3 s hold is over
         said = call(node, TryVerdict, f'{NAMESPACE}/try_verdict', fail, 30)

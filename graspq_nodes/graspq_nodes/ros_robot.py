@@ -41,7 +41,7 @@ from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from graspq_core.closure import ClosureSettings, read_grasp
-from graspq_core.closure.drive import close_hand, keep_squeezing
+from graspq_core.closure.drive import close_hand, Headway, keep_squeezing
 from graspq_core.errors import InputError
 from graspq_core.execution.feasibility import feasible, translate_z
 from graspq_core.execution.robot import Robot, RobotFault
@@ -68,6 +68,11 @@ TABLE_PENETRATION = 0.001
 #: machine), allowed for in the closing rule's lag test; 1 and 3 gave the same outcomes on the
 #: 12 grasps of ``graspq bench ros-backend``
 COMMAND_LATENCY_PERIODS = 2
+#: s of joint states over which a closing joint that lags its target must have advanced by
+#: less than half its target's advance to count as blocked. On a loaded machine the round trip
+#: grew past the latency margin and the Barrett's proximal joints were judged blocked at
+#: 0.02 rad, in free space (the try then ended no_contact_on_close)
+HEADWAY_WINDOW = 0.1
 
 
 @dataclass
@@ -624,6 +629,8 @@ class _RemoteHand:
                      for r in stage['drive'].values()), default=1.0)
         self.lag_tol = float(model.lag_tol) + COMMAND_LATENCY_PERIODS * period * \
             float(model.speed) * ratio
+
+        self.moving = Headway(max(int(np.ceil(HEADWAY_WINDOW / period)), 1))
 
     def command(self, targets, forces):
         self._robot._command_hand(targets, forces)

@@ -101,3 +101,56 @@ def test_free_closing_reaches_every_limit(name, client):
     close_hand(hb, q0, ClosureSettings(), trace=trace)
     cols = [hand.joint_names.index(n) for n in hand.closing_joints]
     assert np.allclose(trace[-1][0][cols], hb.upper[cols], atol=0.03)
+
+
+class _LateHand:
+    """A hand body whose positions arrive ``delay`` steps late, as behind a loaded controller."""
+
+    def __init__(self, hb, delay, window=None):
+        self._hb, self._late = hb, []
+        self._delay = delay
+        for name in ('names', 'motors', 'hold_torque', 'speed', 'upper', 'lower', 'lag_tol'):
+            setattr(self, name, getattr(hb, name))
+        if window is not None:
+            from graspq_core.closure.drive import Headway
+            self.moving = Headway(window)
+
+    def command(self, targets, forces):
+        self._hb.command(targets, forces)
+
+    def step(self):
+        self._hb.step()
+        self._late.append(self._hb.positions())
+
+    def positions(self):
+        return self._late[max(len(self._late) - 1 - self._delay, 0)]
+
+
+@pytest.mark.parametrize('window', [None, 12])
+def test_a_hand_that_reports_late_is_judged_blocked_only_without_a_headway_check(client, window):
+    hand = load_hand('barrett')
+    hb = HandBody(hand, client)
+    q0 = hb.reset(hand.preshapes[0])
+    late = _LateHand(hb, delay=6, window=window)
+    close_hand(late, q0, ClosureSettings())
+    med = [hand.joint_names.index(f'{f}_med_joint') for f in ('f1', 'f2', 'f3')]
+    if window is None:
+        # six steps late: the proximal joints look blocked in free space
+        assert np.all(hb.positions()[med] < 1.0)
+    else:
+        assert np.allclose(hb.positions()[med], hb.upper[med], atol=0.03)
+
+
+def test_the_headway_check_still_finds_a_blocked_joint():
+    from graspq_core.closure.drive import Headway
+    moving = Headway(window=5)
+    advance = np.array([0.02, 0.02])
+    q = np.zeros(2)
+    seen = []
+    for k in range(20):
+        q = q + np.array([0.02, 0.0 if k >= 8 else 0.02])   # joint 1 stops after 8 steps
+        seen.append(moving(q, advance))
+    assert all(s[0] for s in seen)                 # a joint that keeps up always moves
+    assert seen[8][1] and not seen[12][1]          # a blocked one is not, within a window
+    # a new stage (another advance) starts a new window: too early to tell
+    assert moving(q, np.array([0.02, 0.01]))[1]

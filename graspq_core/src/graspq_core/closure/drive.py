@@ -4,6 +4,8 @@
 protocol both call it (docs/hands.md, "Closure").
 """
 
+from collections import deque
+
 import numpy as np
 import pybullet as pb
 
@@ -27,12 +29,51 @@ def _compile_motors(hb):
     return motors
 
 
+class Headway:
+    """Which closing joints still make headway: for hands whose positions trail the commands.
+
+    A joint counts as moving when, over the last ``window`` steps at an unchanged target
+    advance, it advanced by more than half of what its target did; a joint whose advance is
+    younger than a window counts as moving (too early to tell). Called once per step by
+    :func:`close_hand` as ``hb.moving``.
+
+    Parameters
+    ----------
+    window : int, steps
+    """
+
+    def __init__(self, window):
+        self.window = int(window)
+        self._history = deque(maxlen=self.window + 1)
+        self._advance = None
+        self._steady = None
+
+    def __call__(self, q, advance):
+        """q : (n_joints,) float, measured positions; advance : (n_joints,) float, each joint's
+        target advance per step (rad or m). Returns (n_joints,) bool."""
+        q, advance = np.asarray(q, float), np.asarray(advance, float)
+        if self._advance is None:
+            self._advance, self._steady = np.zeros_like(advance), np.zeros(len(q), dtype=int)
+        same = np.isclose(advance, self._advance)
+        self._steady = np.where(same, self._steady + 1, 0)
+        self._advance = advance
+        self._history.append(q)
+        past = np.array(self._history)
+        span = np.minimum(self._steady, len(past) - 1)
+        before = past[len(past) - 1 - span, np.arange(len(q))]
+        headway = (q - before) > 0.5 * advance * span
+        return (self._steady < self.window) | headway
+
+
 def close_hand(hb, q0, settings, trace=None):
     """Close a reset hand by its rule until every motor stalls; pure stepping, no contact reading.
 
     Parameters
     ----------
-    hb : HandBody, already placed and reset to ``q0``
+    hb : HandBody, already placed and reset to ``q0``. A hand whose positions arrive late
+        (a remote controller) may have ``moving(q, advance) -> (n_joints,) bool``: joints
+        still advancing, given each joint's target advance per step (rad); those are not
+        judged blocked however far they lag
     q0 : (n_joints,) float, the start configuration
     settings : ClosureSettings
     trace : list or None, receives ``(q, stages)`` after every step: joint vector and the stage
@@ -84,7 +125,14 @@ def close_hand(hb, q0, settings, trace=None):
         q = hb.positions()
         if trace is not None:
             trace.append((q.copy(), list(stage_of)))
-        stop = driven & (((targets - q) > tol) | ((targets >= upper) & (q >= upper - tol)))
+        lagging = (targets - q) > tol
+        moving = getattr(hb, 'moving', None)
+        if moving is not None:
+            # a hand behind a controller reports positions that trail its commands by a
+            # round trip that varies with load: a lagging joint that still makes headway is
+            # late, not blocked
+            lagging &= ~moving(q, np.where(driven, ratio * step_size, 0.0))
+        stop = driven & (lagging | ((targets >= upper) & (q >= upper - tol)))
         if stop.any():
             for k in np.unique(owner[stop]):
                 motor = motors[k]
