@@ -103,6 +103,28 @@ def test_auto_chooses_among_candidates(syn_table):
     assert {info['classifier'] for info in p.model_info_.values()} <= {'naive_bayes', 'tree'}
 
 
+def test_auc_scoring_selects_by_the_order_of_the_predictions(syn_table):
+    from graspq_core.learning import splits, zoo
+    from graspq_core.learning.evaluation import target_labels
+    table = datasets.prepare(
+        syn_table[syn_table['object_id'].isin(['syn_obj_00', 'syn_obj_01', 'syn_obj_02'])])
+    p = GraspSuccessPredictor(classifier='auto', candidates=('knn', 'tree'), grid='small',
+                              n_splits=3, scoring='roc_auc', cv_split='objects').fit(table)
+    # the binary model is the one of the two with the best grouped-CV AUC, searched as fit does
+    y, keep = target_labels(table, 'binary', 'group_id')
+    X = datasets.feature_matrix(table, p.features_, 'try')[keep]
+    rows = table[keep].reset_index(drop=True)
+    folds = splits.check_folds_have_classes(
+        splits.cv_folds(rows, 'objects', 3, 0, y=y[keep]), y[keep])
+    aucs = {name: zoo.tune(name, X, y[keep], folds, 'small', scoring='roc_auc')[1]['cv_score']
+            for name in ('knn', 'tree')}
+    info = p.model_info_['binary']
+    assert info['cv_score'] == pytest.approx(max(aucs.values()))
+    assert info['classifier'] == max(aucs, key=aucs.get)
+    with pytest.raises(InputError, match='scoring'):
+        GraspSuccessPredictor(scoring='f1').fit(table)
+
+
 def test_single_class_task_falls_back_to_constant(syn_table):
     robust = syn_table[syn_table['group_label'] == 'ROBUST']
     p = GraspSuccessPredictor(classifier='tree', grid='none', n_splits=3).fit(robust)

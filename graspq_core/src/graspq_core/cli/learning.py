@@ -48,7 +48,7 @@ def _train(args):
     predictor = GraspSuccessPredictor(
         classifier=args.classifier, features=args.features, source=args.source,
         label_by=args.label_by, cv_split=args.split if args.split != 'random' else 'groups',
-        grid=args.grid, n_splits=args.folds, seed=args.seed)
+        grid=args.grid, n_splits=args.folds, scoring=args.scoring, seed=args.seed)
     bar = tqdm(file=sys.stderr, disable=None, desc='train', unit='fit')
 
     def progress(what):
@@ -148,6 +148,9 @@ def register(subparsers):
                    help='metrics of the executed grasp (try) or of the candidate')
     p.add_argument('--label-by', default='group_id', choices=('group_id', 'cluster_id'))
     p.add_argument('--grid', default='full', choices=('full', 'small', 'none'))
+    p.add_argument('--scoring', default='accuracy', choices=('accuracy', 'roc_auc', 'neg_log_loss'),
+                   help='what the classifier search maximises (default accuracy, as the thesis; '
+                        'roc_auc for a ranking model: the order of the predictions)')
     p.add_argument('--folds', type=int, default=5,
                    help='grouped CV folds for the search and calibration (default 5)')
     p.add_argument('--refit-all', action='store_true',

@@ -45,6 +45,8 @@ TRUSTED_TYPES = (
 )
 _PARAMS = ('classifier', 'features', 'source', 'label_by', 'cv_split', 'grid', 'calibration',
            'n_splits', 'candidates', 'seed')
+#: written since, read with their default when a card predates them
+_LATER_PARAMS = ('scoring',)
 
 
 def _json_default(value):
@@ -91,7 +93,7 @@ def model_card(predictor, scores=None, extra=None):
         'format_version': FORMAT_VERSION,
         'created': predictor.fitted_at_,
         'sklearn_version': sklearn.__version__,
-        'params': {k: params[k] for k in _PARAMS},
+        'params': {k: params[k] for k in _PARAMS + _LATER_PARAMS},
         'features': list(predictor.features_),
         'tasks': list(TASKS),
         'model_info': predictor.model_info_,

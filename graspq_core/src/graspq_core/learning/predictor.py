@@ -27,6 +27,8 @@ from graspq_core.constants import CLASSES
 
 TASKS = ('binary', 'fragile', 'robust', 'three')
 AUTO_CANDIDATES = ('logreg', 'knn', 'tree', 'svm', 'mlp')
+#: what the hyper-parameter and classifier search may maximise
+SCORINGS = ('accuracy', 'roc_auc', 'neg_log_loss')
 
 
 class GraspSuccessPredictor(BaseEstimator):
@@ -35,7 +37,7 @@ class GraspSuccessPredictor(BaseEstimator):
     Parameters
     ----------
     classifier : one of :data:`graspq_core.learning.zoo.CLASSIFIERS`, or ``'auto'`` (best of
-      ``candidates`` by grouped CV accuracy, chosen per task)
+      ``candidates`` by grouped CV ``scoring``, chosen per task)
     features : signal name (``'QM'``, ``'QMO'``, ``'QMG'``, ``'QMOG'``) or column names
     source : ``'try'`` (metrics of the executed grasp) or ``'candidate'`` (``cand_*`` columns, what
       a ranking service knows before execution); the model's feature names are the bare names
@@ -45,12 +47,16 @@ class GraspSuccessPredictor(BaseEstimator):
     calibration : ``'sigmoid'`` or ``'isotonic'``
     n_splits : int, CV folds used for the search and the calibration
     candidates : classifiers tried by ``'auto'``
+    scoring : what the search maximises: ``'accuracy'`` (thesis 5.3), ``'roc_auc'`` (the order
+      of the predictions: what a ranking needs; a shallow tree of the same accuracy answers a
+      handful of distinct probabilities, and its ties rank at random) or ``'neg_log_loss'``.
+      The three-class task uses the one-vs-rest AUC for ``'roc_auc'``
     seed : int
     """
 
     def __init__(self, classifier='auto', features='QM', source='try', label_by='group_id',
                  cv_split='groups', grid='full', calibration='sigmoid', n_splits=5,
-                 candidates=AUTO_CANDIDATES, seed=0):
+                 candidates=AUTO_CANDIDATES, scoring='accuracy', seed=0):
         self.classifier = classifier
         self.features = features
         self.source = source
@@ -60,6 +66,7 @@ class GraspSuccessPredictor(BaseEstimator):
         self.calibration = calibration
         self.n_splits = n_splits
         self.candidates = candidates
+        self.scoring = scoring
         self.seed = seed
 
     # -- fitting ---------------------------------------------------------------------------------
@@ -80,6 +87,8 @@ class GraspSuccessPredictor(BaseEstimator):
         if self.calibration not in ('sigmoid', 'isotonic'):
             raise InputError(f"calibration must be 'sigmoid' or 'isotonic', "
                              f"got {self.calibration!r}")
+        if self.scoring not in SCORINGS:
+            raise InputError(f"scoring must be one of {', '.join(SCORINGS)}, got {self.scoring!r}")
         names = list(self.candidates) if self.classifier == 'auto' else [self.classifier]
         for name in names:
             zoo.param_grid(name, self.grid)  # fail early on a bad name
@@ -112,10 +121,14 @@ class GraspSuccessPredictor(BaseEstimator):
         all_folds = splits.cv_folds(table, self.cv_split, self.n_splits, self.seed, y=y)
         folds = splits.check_folds_have_classes(all_folds, y)
         best = None
+        n_classes = len(np.unique(y))
         for name in names:
             if progress:
                 progress(f'{task}: {name}')
-            model, search = zoo.tune(name, X, y, folds, self.grid, seed=self.seed)
+            scoring = 'roc_auc_ovr' if self.scoring == 'roc_auc' and n_classes > 2 \
+                else self.scoring
+            model, search = zoo.tune(name, X, y, folds, self.grid, scoring=scoring,
+                                     seed=self.seed)
             score = search['cv_score'] if np.isfinite(search['cv_score']) else -1.0
             if best is None or score > best[0]:
                 best = (score, name, model, search)
@@ -124,7 +137,6 @@ class GraspSuccessPredictor(BaseEstimator):
                     params=search['params'])
         # out-of-fold calibration needs folds that partition the rows and whose training sides
         # see every class; otherwise fall back to the ensemble over the usable folds
-        n_classes = len(np.unique(y))
         ensemble_folds = [(tr, te) for tr, te in folds if len(np.unique(y[te])) == n_classes]
         if len(folds) == len(all_folds) and len(folds) >= 2:
             calibrated = CalibratedClassifierCV(zoo.clone_classifier(model),
