@@ -10,7 +10,8 @@ are scored on the same tries:
 * the shipped model (``p_success``), QC1 (epsilon), the mean of the ten normalised metrics, the
   physics metric (success rate of ``--physics-n`` perturbed simulations, Kappler et al.) and
   random feasible selection (the mean over the candidates);
-* the ceiling: the best candidate found by this exhaustive execution.
+* the ceiling: the best candidate found by this exhaustive execution;
+* with ``--compare``, other models' orderings of the same candidates (``model:<dir name>``).
 
 Top-1 is the success rate of the first candidate's tries, top-5 the mean over the first five.
 A try that is not valid (the arm cannot start it under noise) counts as not held: the user who
@@ -40,6 +41,9 @@ def add_arguments(p):
     p.add_argument('--physics-n', type=int, default=30,
                    help='perturbed simulations of the physics metric (0: skip it)')
     p.add_argument('--model', default='', help="model directory ('' = shipped default)")
+    p.add_argument('--compare', default='',
+                   help='comma-separated model directories whose orderings of the same '
+                        'candidates are scored on the same tries')
     p.add_argument('--seed', type=int, default=0)
     p.add_argument('--jobs', type=int, default=None)
     p.add_argument('--out', default='bench/ranking', help='folder for ranking.md/json/png')
@@ -66,7 +70,7 @@ def _execute(task):
             'physics': physics, 'physics_s': physics_s}
 
 
-def _cases(args, predictor, rng):
+def _cases(args, predictor, rng, compare=()):
     """Rank every (object, hand, pose) case; returns the cases and the execution tasks."""
     from graspq_core.objects import load_object
     from graspq_core.ranking import GraspPipeline
@@ -97,6 +101,11 @@ def _cases(args, predictor, rng):
                                     'mean_normalised': float(np.nanmean(
                                         list(g.closure.metrics.normalized.values())))}
                                    for g in ranked]}
+                rows = [{**g.closure.metrics.raw, 'force_closure': g.closure.metrics.force_closure,
+                         **ranking.context} for g in ranked]
+                for name, other in compare:
+                    for grasp, p in zip(case['grasps'], pipeline.predict(other, rows)):
+                        grasp[name] = p['success_probability']
                 for i, g in enumerate(ranked):
                     tasks.append({'case': len(cases), 'index': i, 'candidate': g.candidate,
                                   'object': object_id, 'hand': hand, 'orientation': o,
@@ -123,6 +132,7 @@ def score_case(case):
 
     out = {'model': list(range(n)), 'QC1': by('QC1'), 'mean_normalised': by('mean_normalised'),
            'physics': by('physics'), 'ceiling': by('success')}
+    out.update({key: by(key) for key in grasps[0] if key.startswith('model:')})
     scores = {name: (_top(rates, order, 1), _top(rates, order, 5)) for name, order in out.items()}
     scores['random'] = (float(np.mean(rates)), float(np.mean(rates)))
     return scores
@@ -131,7 +141,7 @@ def score_case(case):
 def _plot(summary, path):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
-    names = [n for n in ORDERINGS if n in summary]
+    names = list(summary)
     fig = Figure(figsize=(7, 3.5))
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
@@ -154,13 +164,15 @@ def run(args):
     if args.tries < 1 or args.max_feasible < 1 or args.candidates < 1 or args.orientations < 1:
         raise InputError('--tries, --max-feasible, --candidates and --orientations must be >= 1')
     predictor = load_model(args.model) if args.model else load_default_predictor()
+    compare = [(f"model:{os.path.basename(os.path.normpath(d))}", load_model(d))
+               for d in args.compare.split(',') if d]
     card = getattr(predictor, 'card_', None) or {}
     test_objects = (card.get('split') or {}).get('test_objects') or ['bottle']
     args.object_list = [o for o in args.objects.split(',') if o] or list(test_objects)
     args.hand_list = [h for h in args.hands.split(',') if h]
     rng = np.random.default_rng(args.seed)
     start = time.perf_counter()
-    cases, tasks = _cases(args, predictor, rng)
+    cases, tasks = _cases(args, predictor, rng, compare)
     with LocalEngine(args.jobs) as engine, progress(len(tasks), 'ranking', 'cand') as bar:
         for _, result in engine.as_completed(_execute, tasks):
             grasp = cases[result['case']]['grasps'][result['index']]
@@ -171,9 +183,10 @@ def run(args):
             bar.update(1)
     per_case = [score_case(c) for c in cases]
     scored = [s for s in per_case if s]
+    names = list(ORDERINGS[:1]) + [name for name, _ in compare] + list(ORDERINGS[1:])
     summary = {name: {'top1': float(np.mean([s[name][0] for s in scored])),
                       'top5': float(np.mean([s[name][1] for s in scored]))}
-               for name in ORDERINGS if scored}
+               for name in names if scored}
     if args.physics_n <= 0:
         summary.pop('physics', None)
     top5_not_valid = [g['not_valid'] for c in cases for g in c['grasps'][:5]]

@@ -19,3 +19,12 @@ def test_orderings_are_scored_on_the_same_tries():
     assert s['random'] == (pytest.approx(0.45), pytest.approx(0.45))
     assert s['model'][1] == pytest.approx(0.45)   # fewer than five: the mean over all
     assert ranking.score_case({'grasps': []}) == {}
+
+
+def test_a_compared_model_is_scored_by_its_own_order():
+    grasps = [{'p_success': 0.9, 'model:other': 0.1, 'QC1': 0.0, 'mean_normalised': 0.0,
+               'physics': 0.0, 'success': 0.0},
+              {'p_success': 0.5, 'model:other': 0.8, 'QC1': 0.0, 'mean_normalised': 0.0,
+               'physics': 0.0, 'success': 1.0}]
+    s = ranking.score_case({'grasps': grasps})
+    assert s['model'][0] == 0.0 and s['model:other'][0] == 1.0
