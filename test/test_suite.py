@@ -96,6 +96,38 @@ def test_ranked_grasps_pass_the_executors_checks_at_the_pose_ranked_for(suite):
     checker.close()
 
 
+def test_the_evaluator_closes_in_the_resting_pose_nearest_the_given_object_pose(suite):
+    import numpy as np
+    from graspq_core.objects import load_object
+    from graspq_core.ranking import GraspPipeline
+    from graspq_core.types import Pose
+    from graspq_nodes import conversions as cv
+    node = suite['node']
+    lying = np.array(load_object(OBJECT).stable_poses()[1][0], float)
+    lying[:3, 3] = (0.5, 0.0, 0.05)
+    gen = call(node, GenerateCandidates, '/graspq/generate_candidates', GenerateCandidates.Request(
+        object_id=OBJECT, hand=HAND, max_candidates=40, seed=1, quiet=True,
+        object_pose=cv.pose_to_msg(Pose.from_matrix(lying, 'world'))), 60)
+    candidates = list(gen.candidates.candidates)
+
+    def evaluate(pose):
+        request = EvaluateGrasps.Request(object_id=OBJECT, candidates=candidates)
+        if pose is not None:
+            request.object_pose = cv.pose_to_msg(Pose.from_matrix(pose, 'world'))
+        answer = call(node, EvaluateGrasps, '/graspq/evaluate_grasps', request, 120)
+        assert answer.success, answer.message
+        return [(e.closure_status, round(e.metrics.qa1, 6)) for e in answer.evaluations]
+
+    expected = GraspPipeline(tables=False).evaluate(
+        OBJECT, [cv.candidate_from_msg(c) for c in candidates], orientation_id=1)
+    got = evaluate(lying)
+    ok = [r.status == 'ok' for r in expected]
+    assert any(ok) and [status == 0 for status, _ in got] == ok
+    assert [qa1 for status, qa1 in got if status == 0] == \
+        [round(r.metrics.raw['QA1'], 6) for r in expected if r.status == 'ok']
+    assert evaluate(lying) != evaluate(None)    # pose 0 (standing) closes otherwise
+
+
 def test_bad_requests_get_clear_answers_and_the_nodes_keep_serving(suite):
     node = suite['node']
     bad = rank(node, object_id='no_such_object')

@@ -210,8 +210,9 @@ class GraspRanker(GuardedNode):
         if not candidates:
             return [], 0, 0
         context = context_of()   # after the generator accepted the object and hand
-        ev = self._call('evaluate', EvaluateGrasps.Request(object_id=request.object_id,
-                                                           candidates=candidates), work)
+        ev = self._call('evaluate', EvaluateGrasps.Request(
+            object_id=request.object_id, candidates=candidates,
+            object_pose=cv.pose_to_msg(object_pose)), work)
         closed = [e for e in ev.evaluations if e.closure_status == GraspEvaluation.CLOSURE_OK]
         if not closed:
             return [], len(candidates), 0

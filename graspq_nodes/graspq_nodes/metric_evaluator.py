@@ -2,6 +2,9 @@
 evaluations; re-evaluates recorded tries from experiments onto experiments/evaluated (bag replay
 relabelling). Names are relative to the node's namespace (/graspq by default).
 
+The hand closes on the object resting in the stable pose nearest the request's ``object_pose``
+(the most probable one when it has no frame), as the ranker's in-process path does.
+
 A request is checked whole before any closure runs: one malformed candidate (NaN or non-unit
 pose, a hand pose far from the object, unknown hand or joints, another object) answers
 ``success = false`` naming it. The closures run in blocks and stop when the request's deadline
@@ -37,6 +40,7 @@ class MetricEvaluator(GuardedNode):
                              f'got {self._friction}')
         self._cap = check.declare_cap(self, 'max_candidates_limit', check.MAX_CANDIDATES,
                                       'candidates per request or published set')
+        self.workspace = check.Workspace.declare(self)
         self.stage = Stage(self, pipeline or GraspPipeline())
         self.pipeline = self.stage.pipeline
         self._eval_pub = self.create_publisher(GraspEvaluationArray, names.EVALUATIONS,
@@ -59,8 +63,9 @@ class MetricEvaluator(GuardedNode):
         c.hand = hand_key
         return c
 
-    def _closures(self, object_key, candidates, friction, work):
-        """Closure results of candidates, BLOCK at a time, checking ``work`` between blocks.
+    def _closures(self, object_key, candidates, friction, work, orientation_id=0):
+        """Closure results of candidates in resting pose ``orientation_id``, BLOCK at a time,
+        checking ``work`` between blocks.
 
         Each thread closes in armless worlds of its own (graspq_core.closure.closure_world), and
         every closing starts from the world's saved resting state: the answer does not depend on
@@ -70,7 +75,7 @@ class MetricEvaluator(GuardedNode):
         for start in range(0, len(candidates), BLOCK):
             work.check()
             results += self.pipeline.evaluate(object_key, candidates[start:start + BLOCK],
-                                              friction)
+                                              friction, orientation_id)
         return results
 
     def _on_evaluate(self, request, response, work):
@@ -82,8 +87,10 @@ class MetricEvaluator(GuardedNode):
                                             or request.candidates[0].object_id)
         candidates = [self._parse(object_key, obj, msg, f'candidates[{i}]')
                       for i, msg in enumerate(request.candidates)]
+        pose = (self.workspace.object_pose(request.object_pose)
+                if request.object_pose.header.frame_id else None)
         results = self._closures(object_key, candidates, request.friction or self._friction,
-                                 work)
+                                 work, self.pipeline.resting_pose_of(object_key, pose))
         stamp = self.get_clock().now().to_msg()
         response.evaluations = [cv.evaluation_to_msg(msg, r, stamp)
                                 for msg, r in zip(request.candidates, results)]

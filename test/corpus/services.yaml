@@ -157,6 +157,16 @@
 - {id: evaluate/friction-nan, service: evaluate_grasps, set: {friction: .nan}, expect: friction}
 - {id: evaluate/too-many, service: evaluate_grasps, repeat: {candidates: 2001},
    expect: the cap is 2000}
+- {id: evaluate/object-pose-nan, service: evaluate_grasps,
+   set: {object_pose.header.frame_id: world, object_pose.pose.position.x: .nan}, expect: NaN}
+- {id: evaluate/object-pose-quaternion-zero, service: evaluate_grasps,
+   set: {object_pose.header.frame_id: world, object_pose.pose.orientation.w: 0.0},
+   expect: not normalised}
+- {id: evaluate/object-pose-frame-nonsense, service: evaluate_grasps,
+   set: {object_pose.header.frame_id: nonsense}, expect: unknown frame}
+- {id: evaluate/object-pose-outside-workspace, service: evaluate_grasps,
+   set: {object_pose.header.frame_id: world, object_pose.pose.position.x: 5.0},
+   expect: outside the workspace}
 
 # --- predict_grasps ------------------------------------------------------------------------------
 - {id: predict/no-evaluations, service: predict_grasps, set: {evaluations: []},
