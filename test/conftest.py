@@ -20,7 +20,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def _ros_ready():
-    return bool(os.environ.get('AMENT_PREFIX_PATH')) and os.path.isdir(os.path.join(ROOT, 'install'))
+    return (bool(os.environ.get('AMENT_PREFIX_PATH'))
+            and os.path.isdir(os.path.join(ROOT, 'install')))
 
 
 @pytest.fixture(scope='session', autouse=True)

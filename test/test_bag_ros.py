@@ -7,9 +7,9 @@ import sys
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'graspq_core' / 'tests' / 'bags'))
-from bag_helpers import assert_records_equal  # noqa: E402
-from graspq_core.bags import from_message, to_message, typestore  # noqa: E402
-from graspq_core.bags.sample import sample_try  # noqa: E402
+from bag_helpers import assert_records_equal
+from graspq_core.bags import from_message, to_message, typestore
+from graspq_core.bags.sample import sample_try
 
 INSTALL_MSG = Path(__file__).resolve().parents[1] / 'install' / 'graspq_msgs' / 'share' / \
     'graspq_msgs' / 'msg'

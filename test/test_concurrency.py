@@ -61,7 +61,7 @@ def _concurrently(srv_type, name, requests, calls_per_client):
             t0 = time.perf_counter()
             future = clients[k].call_async(requests[j])
             done = threading.Event()
-            future.add_done_callback(lambda _: done.set())
+            future.add_done_callback(lambda _, done=done: done.set())
             assert done.wait(600), f'{name} did not answer'
             with lock:
                 results.append((j, future.result(), time.perf_counter() - t0))

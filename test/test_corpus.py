@@ -35,7 +35,7 @@ def case_ids(kind):
     return [c['id'] for c in load(kind)]
 
 
-# --- messages --------------------------------------------------------------------------------------
+# --- messages -------------------------------------------------------------------------------------
 
 def canon(x):
     """A comparable form of a message: nested tuples, NaN made equal, header stamps left out."""
@@ -106,7 +106,7 @@ def neutral(message, case):
     return message
 
 
-# --- the corpus' world -----------------------------------------------------------------------------
+# --- the corpus' world ----------------------------------------------------------------------------
 
 @pytest.fixture(scope='module')
 def corpus(suite, tmp_path_factory):
@@ -160,7 +160,7 @@ def case(kind, case_id):
     return next(c for c in load(kind) if c['id'] == case_id)
 
 
-# --- services ----------------------------------------------------------------------------------------
+# --- services -------------------------------------------------------------------------------------
 
 @pytest.mark.ros
 @pytest.mark.parametrize('case_id', case_ids('services'))
@@ -202,7 +202,7 @@ def test_bad_goal(suite, corpus, good_goal, case_id):
         again.message + ': ' + ', '.join(f'{t.reason} at {t.last_step.value}' for t in again.tries))
 
 
-# --- parameters --------------------------------------------------------------------------------------
+# --- parameters -----------------------------------------------------------------------------------
 
 def _parameter(name, value):
     from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
@@ -242,7 +242,7 @@ def test_bad_parameter(suite, corpus, case_id):
     check_good(suite, corpus, ['predict_grasps', 'rank_grasps'])
 
 
-# --- topics ----------------------------------------------------------------------------------------
+# --- topics ---------------------------------------------------------------------------------------
 
 def _topic_base(corpus, base):
     from graspq_msgs.msg import GraspCandidateArray, GraspEvaluationArray
@@ -278,7 +278,7 @@ def test_bad_topic_message(suite, corpus, case_id):
     check_good(suite, corpus)
 
 
-# --- the graspq command -------------------------------------------------------------------------------
+# --- the graspq command ---------------------------------------------------------------------------
 
 @pytest.mark.parametrize('case_id', case_ids('cli'))
 def test_bad_cli_input(corpus_files, case_id, capsys, monkeypatch):
@@ -310,7 +310,7 @@ def corpus_files(tmp_path_factory):
     return files
 
 
-# --- bags through the replayer node ----------------------------------------------------------------
+# --- bags through the replayer node ---------------------------------------------------------------
 
 @pytest.mark.ros
 @pytest.mark.parametrize('case_id', case_ids('replayer'))

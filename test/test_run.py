@@ -62,7 +62,8 @@ def test_cli_runs_an_executable_with_arguments(tmp_path):
     missing = subprocess.run([graspq_exe(), 'run', 'demo_pkg', 'nope'], capture_output=True,
                              text=True, env=env, timeout=60)
     assert missing.returncode == 2
-    assert missing.stderr.strip() == "graspq run: error: no executable 'nope' found in package 'demo_pkg'"
+    assert missing.stderr.strip() == ("graspq run: error: no executable 'nope' found in package "
+                                      "'demo_pkg'")
 
 
 @pytest.mark.ros

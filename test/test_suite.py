@@ -13,7 +13,7 @@ import time
 
 import pytest
 
-from conftest import (call, execute as _execute, graspq_exe, HAND, OBJECT,  # noqa: F401
+from conftest import (call, execute as _execute, graspq_exe, HAND, OBJECT,
                       Process, rank, resting_pose, ROOT, top_down_goal as _top_down_goal,
                       wait_for)
 
@@ -175,8 +175,8 @@ def test_execute_feedback_tries_and_bag(suite):
         assert seq == sorted(seq) and seq[-1] >= ProtocolStep.HOLD
     # planned with the tracked (noisy) pose, not the true one
     t0 = result.tries[0]
-    d = math.dist([t0.estimated_object_pose.pose.position.x, t0.estimated_object_pose.pose.position.y],
-                  [t0.true_object_pose.pose.position.x, t0.true_object_pose.pose.position.y])
+    estimated, true = t0.estimated_object_pose.pose.position, t0.true_object_pose.pose.position
+    d = math.dist([estimated.x, estimated.y], [true.x, true.y])
     assert 0.0 < d < 0.03
     # the post-closure model predicted every try that closed with contact
     assert len(result.predicted_success) == len(result.tries)

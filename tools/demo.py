@@ -100,7 +100,7 @@ def main():
                                      min_tries=min_tries, max_tries=max_tries)
             steps = []
             handle = wait(action.send_goal_async(
-                goal, feedback_callback=lambda f: steps.append(f.feedback)), 60)
+                goal, feedback_callback=lambda f, steps=steps: steps.append(f.feedback)), 60)
             if not handle.accepted:
                 raise RuntimeError(f'goal for {goal.candidate.id} rejected')
             result = wait(handle.get_result_async(), 900).result

@@ -23,7 +23,6 @@ Target: the simplified rate on the largest mesh within 1.25 x of the rate on the
 
 import json
 import os
-import statistics
 import tempfile
 import time
 
@@ -203,7 +202,8 @@ def run(args):
     else:
         for r in rows:
             mark = 'ok' if r['per_second'] >= TARGET else 'BELOW TARGET'
-            print(f'closure {r["hand"]:<8} on {r["object"]}: {r["per_second"]:7.1f} candidates/s/core '
+            print(f'closure {r["hand"]:<8} on {r["object"]}: '
+                  f'{r["per_second"]:7.1f} candidates/s/core '
                   f'({r["candidates"]} in {r["seconds"]:.1f} s, mean {r["mean_steps"]} steps, '
                   f'{r["statuses"]}) target {TARGET:.0f}: {mark}')
     return 0

@@ -2,7 +2,8 @@
 
 The campaign's hot loop as ``run_campaign`` runs it: clusters of tries (stopping rule 3-5, pose
 and joint streams recorded) of the Barrett hand on the light box, run by an engine's workers and
-written by this process into ``tries.csv`` and a bag (:class:`graspq_core.execution.try_log.TryLog`).
+written by this process into ``tries.csv`` and a bag
+(:class:`graspq_core.execution.try_log.TryLog`).
 Every engine runs the same clusters (top-down candidates of different standoffs, rolls and
 offsets, seed 0) after one warm-up cluster per worker (imports, object, hand and IK loaded), so
 the figures are the steady state; the start-up is reported beside them.

@@ -166,7 +166,7 @@ def run(args):
     for n in CONTACT_COUNTS:
         # Size the batch so that one one-core evaluation takes about ``budget`` seconds.
         probe = [random_grasp(n, rng) for _ in range(30)]
-        per_grasp = _best_of(2, lambda: evaluate_batch(probe, jobs=1)) / len(probe)
+        per_grasp = _best_of(2, lambda probe=probe: evaluate_batch(probe, jobs=1)) / len(probe)
         count = int(max(200, budget / per_grasp))
         rows.append(_measure(n, count, jobs, 3, rng))
         print(f'bench metrics: {n} contacts done', file=sys.stderr)

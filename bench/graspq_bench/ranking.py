@@ -230,7 +230,8 @@ def _markdown(figures, per_case, cases):
     lines += ['', f"Valid tries among the top 5: {figures['top5_valid_share']:.3f}. Compute per "
               f"candidate: ranking {1000 * figures['rank_s_per_candidate']:.0f} ms (generate, "
               f"close, reach, predict)"
-              + (f", physics metric {physics:.1f} s ({physics / figures['rank_s_per_candidate']:.0f}x)"
+              + (f", physics metric {physics:.1f} s "
+                 f"({physics / figures['rank_s_per_candidate']:.0f}x)"
                  if physics else '') + '.', '',
               '| object | hand | pose | reachable / candidates | model top-1 | ceiling |',
               '| --- | --- | --- | --- | --- | --- |']

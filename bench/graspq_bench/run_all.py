@@ -11,8 +11,9 @@ import subprocess
 import sys
 import time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from graspq_bench import BENCHES, MANUAL
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 def run(argv, timeout=1800):
@@ -52,7 +53,7 @@ def main():
             f.write(f"## {name}\n\n`{' '.join(r['argv'])}` (rc {r['rc']}, "
                     f"{r['elapsed_s']:.0f} s)\n\n```json\n"
                     f"{json.dumps(r['result'], indent=2, default=str)}\n```\n\n")
-    print(f"[bench] wrote bench/results.md", file=sys.stderr)
+    print("[bench] wrote bench/results.md", file=sys.stderr)
     return 0 if all(r['rc'] == 0 for r in results.values()) else 1
 
 

@@ -5,7 +5,8 @@ sends ``--ranks`` RankGrasps requests (cycling over objects, hands and seeds) an
 goals of five tries each until ``--tries`` tries are done. The resident memory (VmRSS) of every
 node is read when the suite is ready, after the warm-up (the reference: first requests load meshes,
 hands and models once, and each executor thread of each node meets each of them), after the
-RankGrasps and at the end; the figure is the growth from warm-up to end (target: <= 5 %). Not part of ``make bench`` (it runs for about half an hour): run it by name.
+RankGrasps and at the end; the figure is the growth from warm-up to end (target: <= 5 %). Not
+part of ``make bench`` (it runs for about half an hour): run it by name.
 Needs ROS (``source env.sh``).
 """
 

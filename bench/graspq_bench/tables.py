@@ -4,7 +4,8 @@ For each candidate count (``--candidates 200,1000``) and a fresh cache directory
 (``GraspPipeline.rank_detailed`` on the executor's resting pose: candidates generated, the
 support-filtered ones closed on all cores, the table written, reachability, prediction), then
 warm calls of the same pipeline (a running ranker; the target), and of new pipelines (which build
-their arm model for the reachability checks again) whose table comes from memory or from disk. The pool start-up of the first cold call is included (that is what a
+their arm model for the reachability checks again) whose table comes from memory or from disk.
+The pool start-up of the first cold call is included (that is what a
 first request pays); ``cold_pool_up`` is a cold call of another seed with the workers already up.
 Target: warm <= 10 % of cold. The ROS-service side is ``graspq bench rank``.
 """

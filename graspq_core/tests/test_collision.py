@@ -3,9 +3,7 @@
 import numpy as np
 import pytest
 import trimesh
-from scipy.spatial.transform import Rotation
 
-from graspq_core.candidates import Candidate
 from graspq_core.closure import close_candidate, closure_world
 from graspq_core.closure.projection import SurfaceIndex, project_contacts
 from graspq_core.errors import InputError
@@ -14,7 +12,7 @@ from graspq_core.hands import load_hand
 from graspq_core.objects import make_object
 from graspq_core.objects.collision import CollisionSettings, collision_geometry
 from graspq_core.objects.scans import detailed_sphere, scan_mesh
-from graspq_core.types import Contact, Pose
+from graspq_core.types import Contact
 
 SMALL = CollisionSettings(max_faces=1000)   # a 5,120-face sphere counts as detailed
 

@@ -81,7 +81,8 @@ class BagReplayer(GuardedNode):
             qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL
                              if durability == 'transient_local' else DurabilityPolicy.VOLATILE)
-            self._topic_publishers[topic] = (cls, self.create_publisher(cls, topic, qos) if cls else None)
+            self._topic_publishers[topic] = (
+                cls, self.create_publisher(cls, topic, qos) if cls else None)
             if cls is None:
                 self.skipped.add(f'{topic} ({msgtype})')
                 self.get_logger().warning(f'skipping {topic}: no Python type for {msgtype}')

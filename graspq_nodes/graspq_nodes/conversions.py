@@ -143,7 +143,8 @@ def metrics_to_msg(raw, normalized=None, force_closure=False, normalization_id='
         value = raw.get(name) if raw else None
         setattr(msg, name.lower(), float('nan') if value is None else float(value))
         nvalue = normalized.get(name)
-        setattr(msg, name.lower() + '_normalized', float('nan') if nvalue is None else float(nvalue))
+        setattr(msg, name.lower() + '_normalized',
+                float('nan') if nvalue is None else float(nvalue))
     return msg
 
 
@@ -169,7 +170,8 @@ def evaluation_to_msg(candidate_msg, closure, stamp=None, frame_id='object'):
     if stamp is not None:
         msg.header.stamp = stamp
     msg.closure_status = CLOSURE_STATUS.get(closure.status, GraspEvaluation.CLOSURE_ERROR)
-    msg.message = str(closure.info.get('message', closure.status)) if closure.info else closure.status
+    msg.message = (str(closure.info.get('message', closure.status)) if closure.info
+                   else closure.status)
     grasp = closure.grasp
     if grasp is not None and grasp.hand_pose is not None:
         # closure approaches until touch and backs off by the standoff: the pose the hand really

@@ -6,11 +6,11 @@ drives an arm and hand through their controllers' topics and watches them throug
 and the tracked pose (:mod:`graspq_nodes.ros_robot`; a real robot, or ``sim_driver``). The bag's
 metadata says which (``custom_data: graspq_backend``).
 
-Design of ``sim``: this node owns the simulation (arm, hand, table, free object). It publishes the object's
-ground-truth pose on sim/object_pose_true; the object_tracker adds tracking noise and publishes
-object_pose, and step 2 of each try plans with the first tracked pose that arrives after the step
-began (no pose within ``pose_timeout`` makes the try Not valid). Feedback is sent at each protocol
-step of each try; a cancel stops after the object is released. Every try is published on
+Design of ``sim``: this node owns the simulation (arm, hand, table, free object). It publishes the
+object's ground-truth pose on sim/object_pose_true; the object_tracker adds tracking noise and
+publishes object_pose, and step 2 of each try plans with the first tracked pose that arrives after
+the step began (no pose within ``pose_timeout`` makes the try Not valid). Feedback is sent at each
+protocol step of each try; a cancel stops after the object is released. Every try is published on
 experiments and written, as it finishes, to a rosbag2 MCAP bag under ``bag_dir``.
 
 Faults: a goal is checked (candidate, variant, tries against ``max_tries_limit``, object and hand

@@ -77,7 +77,7 @@ class Work:
             self._polled = now
             try:
                 gone = self.node.count_clients(self.service) == 0
-            except Exception:  # the graph cannot be read while the node shuts down
+            except Exception:  # noqa: BLE001 - the graph cannot be read while the node shuts down
                 gone = False
             if gone:
                 return 'stopped: the caller went away'

@@ -282,8 +282,9 @@ class RosRobot(Robot):
                                          f'deadline ({self.settings.motion_timeout:g} s late)')
                     seen = sample.count
                 fresh = self._cond.wait_for(
-                    lambda: self._stopping() or (self._joint is not None
-                                                 and self._joint.count != seen), timeout)
+                    lambda seen=seen: self._stopping() or (self._joint is not None
+                                                           and self._joint.count != seen),
+                    timeout)
                 if self._stopping():
                     raise RobotFault('robot_timeout', 'the node is shutting down')
                 if not fresh:

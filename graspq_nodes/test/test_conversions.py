@@ -7,7 +7,7 @@ from graspq_core.errors import InputError
 from graspq_core.types import Pose
 
 pytest.importorskip('geometry_msgs')
-from graspq_nodes.conversions import pose_from_msg, pose_to_msg  # noqa: E402
+from graspq_nodes.conversions import pose_from_msg, pose_to_msg
 
 
 def test_pose_round_trip_keeps_frame_and_values():

@@ -8,9 +8,9 @@ import pytest
 from graspq_core.errors import InputError
 
 pytest.importorskip('geometry_msgs')
-from graspq_nodes.guard import one_line  # noqa: E402
-from graspq_nodes.policy import _brief, FilePolicy  # noqa: E402
-from graspq_nodes.validation import Workspace  # noqa: E402
+from graspq_nodes.guard import one_line
+from graspq_nodes.policy import _brief, FilePolicy
+from graspq_nodes.validation import Workspace
 
 BARRETT = os.path.join(os.path.dirname(__import__('graspq_core').__file__), 'hands', 'barrett')
 

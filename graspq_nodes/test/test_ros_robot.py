@@ -6,8 +6,8 @@ import pytest
 from graspq_core.errors import InputError
 
 pytest.importorskip('trajectory_msgs')
-from graspq_nodes.ros_robot import COMMAND_LATENCY_PERIODS, RosRobotSettings  # noqa: E402
-from graspq_nodes.ros_robot import _RemoteHand  # noqa: E402
+from graspq_nodes.ros_robot import COMMAND_LATENCY_PERIODS, RosRobotSettings
+from graspq_nodes.ros_robot import _RemoteHand
 
 
 @pytest.mark.parametrize('change, message', [

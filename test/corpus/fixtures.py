@@ -115,8 +115,10 @@ def build(inside, outside):
 
     good = _grasp()
     write_json('json_good', json.dumps(good))
-    write_json('json_401_digits', json.dumps(good).replace('0.05, 0, 0]', '1' + '0' * 400 + ', 0, 0]', 1))
-    write_json('json_5000_digits', json.dumps(good).replace('0.05, 0, 0]', '9' * 5000 + ', 0, 0]', 1))
+    write_json('json_401_digits',
+               json.dumps(good).replace('0.05, 0, 0]', '1' + '0' * 400 + ', 0, 0]', 1))
+    write_json('json_5000_digits',
+               json.dumps(good).replace('0.05, 0, 0]', '9' * 5000 + ', 0, 0]', 1))
     write_json('json_brackets', '[' * 100_000)
     write_json('json_braces', '{"a":' * 50_000)
     write_json('json_not_utf8', b'\xff\xfe{"contacts": []}')

@@ -72,7 +72,9 @@ def candidate_row(candidate, result):
 
 def table_name(orientation_id=0):
     """The file name of the candidate table of a resting pose."""
-    return 'candidates.csv' if int(orientation_id) == 0 else f'candidates_o{int(orientation_id)}.csv'
+    if int(orientation_id) == 0:
+        return 'candidates.csv'
+    return f'candidates_o{int(orientation_id)}.csv'
 
 
 def done_ids(path):
@@ -169,8 +171,8 @@ def generate_table(object_spec, hand_name, out_dir, max_candidates=1000, seed=0,
                 bar.update(len(rows))
             engine_summary = pool.summary('closures')
         bar.close()
-    return {'path': path, 'object': obj.id, 'hand': hand.name, 'orientation_id': int(orientation_id),
-            'generated': len(candidates),
+    return {'path': path, 'object': obj.id, 'hand': hand.name,
+            'orientation_id': int(orientation_id), 'generated': len(candidates),
             'skipped': len(candidates) - len(todo), 'closed': len(todo),
             'in_collision': counts['in_collision'], 'no_contact': counts['no_contact'],
             'with_contact': counts['ok'], 'force_closure': force_closure,

@@ -208,7 +208,7 @@ def close_many(obj, hand, candidates, orientation_id=0, jobs=None, engine=None):
         jobs = default_jobs(jobs)
         if jobs == 1 or len(candidates) < PARALLEL_MIN:
             return [close_candidate(obj, hand, c, orientation_id) for c in candidates]
-    obj.collision  # build (or read) the collision geometry once, before the workers need it
+    _ = obj.collision  # build (or read) the collision geometry once, before the workers need it
     key = (mesh_key(obj.mesh), obj.id, hand_digest(hand), str(hand.urdf_path.parent), jobs,
            choice)
     with _LOCK:
@@ -364,8 +364,9 @@ def _unpack(a, obj, hand):
     chains = hand.link_chains
     for g, k in enumerate(a['has_grasp'].tolist()):
         lo, hi = int(a['contact_offsets'][g]), int(a['contact_offsets'][g + 1])
-        contacts = [Contact(point=a['contact_point'][j].copy(), normal=a['contact_normal'][j].copy(),
-                            link=links[j], joints=tuple(chains.get(links[j], ())),
+        contacts = [Contact(point=a['contact_point'][j].copy(),
+                            normal=a['contact_normal'][j].copy(), link=links[j],
+                            joints=tuple(chains.get(links[j], ())),
                             force=float(a['contact_force'][j])) for j in range(lo, hi)]
         joints = [Joint(jn_names[q], jn_types[q], a['jn_origin'][g, q].copy(),
                         a['jn_axis'][g, q].copy(), float(a['jn_position'][g, q]),

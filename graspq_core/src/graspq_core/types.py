@@ -103,7 +103,8 @@ class Grasp:
 
 @dataclass
 class ExperimentalGrasp:
-    """One executed try of a candidate (thesis 5.5.1), the core twin of graspq_msgs/ExperimentalGrasp.
+    """One executed try of a candidate (thesis 5.5.1), the core twin of
+    graspq_msgs/ExperimentalGrasp.
 
     gravity : (3,) float, unit gravity direction in the object frame
     object_mass : kg; object_volume : m^3; lift_height : m; hold_time : s

@@ -116,7 +116,7 @@ def _closure_available():
         from graspq_core.metrics import evaluate_grasp  # noqa: F401
         from graspq_core.objects import load_object
         load_object('bottle')
-    except Exception:   # any missing piece of the pipeline: the error path is tested above
+    except Exception:  # noqa: BLE001 - any missing piece of the pipeline (error path tested above)
         return False
     return True
 

@@ -66,7 +66,8 @@ def test_thresholds_command_and_variability_agree():
     # graspq thresholds (Normalizer.fit on values) and graspq analyze variability (summary
     # statistics -> Normalizer.from_statistics) must give the same numbers for every method
     rng = np.random.default_rng(5)
-    values = {name: rng.gamma(2.0, 0.1 * (k + 1), 37) for k, name in enumerate(('QA1', 'QB1', 'QC1'))}
+    values = {name: rng.gamma(2.0, 0.1 * (k + 1), 37)
+              for k, name in enumerate(('QA1', 'QB1', 'QC1'))}
     stats = summary_statistics(values)
     for method in ('range', 'mean_std', 'percentiles'):
         fitted = Normalizer(method=method).fit(values).thresholds()

@@ -7,11 +7,14 @@ ranking = pytest.importorskip('graspq_bench.ranking')
 
 def test_orderings_are_scored_on_the_same_tries():
     # four reachable candidates in the model's order, with their executed success rates
-    grasps = [{'p_success': 0.9, 'QC1': 0.00, 'mean_normalised': 0.2, 'physics': 0.1, 'success': 0.2},
-              {'p_success': 0.8, 'QC1': 0.05, 'mean_normalised': 0.9, 'physics': 0.9, 'success': 1.0},
+    grasps = [{'p_success': 0.9, 'QC1': 0.00, 'mean_normalised': 0.2, 'physics': 0.1,
+               'success': 0.2},
+              {'p_success': 0.8, 'QC1': 0.05, 'mean_normalised': 0.9, 'physics': 0.9,
+               'success': 1.0},
               {'p_success': 0.7, 'QC1': 0.10, 'mean_normalised': 0.1, 'physics': float('nan'),
                'success': 0.6},
-              {'p_success': 0.1, 'QC1': 0.01, 'mean_normalised': 0.5, 'physics': 0.5, 'success': 0.0}]
+              {'p_success': 0.1, 'QC1': 0.01, 'mean_normalised': 0.5, 'physics': 0.5,
+               'success': 0.0}]
     s = ranking.score_case({'grasps': grasps})
     assert s['model'][0] == 0.2 and s['QC1'][0] == 0.6 and s['mean_normalised'][0] == 1.0
     assert s['physics'][0] == 1.0          # a candidate without a physics rate goes last

@@ -163,7 +163,7 @@ def test_cancel_during_the_lift_releases_the_object_then_stops(power):
 
 
 def test_reason_codes_are_documented_with_their_score():
-    for code, (score, meaning) in REASONS.items():
+    for score, meaning in REASONS.values():
         assert score in ('SUCCESS', 'FAIL', 'UNKNOWN') and meaning
     for code in ('ok', 'ik_failed', 'table_collision', 'collision_on_approach',
                  'object_moved_before_close', 'no_contact_on_close', 'slipped_on_lift',

@@ -62,7 +62,7 @@ def test_urdf_loads_and_pybullet_enforces_the_limits(name, client):
     # drive every joint hard (twice its URDF effort) beyond its upper limit: the URDF limits
     # must hold. Not harder: the fingers collide with each other, and at 50 N m (25x the SDH's
     # torque) the crushed fingers pushed a distal 0.04 rad past its limit
-    q0 = hb.reset(hand.preshapes[0])
+    hb.reset(hand.preshapes[0])
     targets = hb.upper + 1.0
     effort = {j.name: j.effort for j in hand.movable_joints}
     forces = np.array([2.0 * max(effort[n], 1.0) for n in hb.names])

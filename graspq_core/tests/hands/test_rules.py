@@ -44,8 +44,9 @@ def test_barrett_distal_turns_a_third_of_the_proximal_before_breakaway(client):
     for q, stages in trace:
         for k, finger in enumerate(('f1', 'f2', 'f3')):
             if stages[k] == 0:
-                med = q[names.index(f'{finger}_med_joint')] - q0[names.index(f'{finger}_med_joint')]
-                dist = q[names.index(f'{finger}_dist_joint')] - q0[names.index(f'{finger}_dist_joint')]
+                med_i = names.index(f'{finger}_med_joint')
+                dist_i = names.index(f'{finger}_dist_joint')
+                med, dist = q[med_i] - q0[med_i], q[dist_i] - q0[dist_i]
                 assert dist == pytest.approx(med / 3, abs=0.02)
                 checked += 1
     assert checked > 50

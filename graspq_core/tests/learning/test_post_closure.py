@@ -1,4 +1,5 @@
-"""The post-closure verdict: predict after step 5 from the closed grasp, release below a threshold."""
+"""The post-closure verdict: predict after step 5 from the closed grasp, release below a
+threshold."""
 
 import numpy as np
 import pytest

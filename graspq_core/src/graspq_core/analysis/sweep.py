@@ -111,7 +111,8 @@ def write_sweep_report(designs, result, best, grid, out_dir, base_name):
     listing = '; '.join(n + ' = ' + ', '.join(f'{v:g}' for v in vals) for n, vals in grid)
     chosen = ', '.join(f'{n} = {designs.loc[best, n]:g}' for n in names)
     report.text(f'Parameters: {listing} ({len(designs)} designs). Each design is a generated '
-                f'hand folder under `variants/`; every design is evaluated on the same objects and candidates '
+                f'hand folder under `variants/`; every design is evaluated on the same objects '
+                f'and candidates '
                 f'settings. Best design: highest Robust share (two decimals, as the thesis reads '
                 f'its tables), then most grasps with contact (thesis 6.5).')
     report.text(f'**Best design: {best}** ({chosen}; '

@@ -29,7 +29,8 @@ from graspq_core.metrics.normalization import STD_DDOF, Normalizer
 #: Column order of :func:`summary_statistics` (Table 4.3 plus the count).
 STAT_COLUMNS = ('n', 'min', 'max', 'mean', 'std', 'median', 'p10', 'p90')
 
-#: Threshold methods, in the order of thesis Table 4.14 (rules: :func:`graspq_core.metrics.normalization.limits`).
+#: Threshold methods, in the order of thesis Table 4.14 (rules:
+#: :func:`graspq_core.metrics.normalization.limits`).
 THRESHOLD_METHODS = ('range', 'mean_std', 'percentiles')
 
 #: Thesis Table 4.3 (882,000 grasps, 7 hands, 126 objects), for side-by-side comparison.

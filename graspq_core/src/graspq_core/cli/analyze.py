@@ -38,8 +38,8 @@ def _correlation(args):
     summary = run_correlation(frame, args.out, args.cut, args.method)
     groups = [g for g in summary['groups'] if len(g) > 1]
     _print_summary(args, summary, [
-        'groups (|rho| >= %g): %s' % (args.cut, '; '.join(', '.join(g) for g in groups) or
-                                       'none'),
+        f'groups (|rho| >= {args.cut:g}): '
+        + ('; '.join(', '.join(g) for g in groups) or 'none'),
         'independent set: ' + ', '.join(summary['independent_set']),
         f'report: {summary["report"]}'])
     return 0

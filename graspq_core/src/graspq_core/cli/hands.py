@@ -124,7 +124,8 @@ def register(subparsers):
     p = sub.add_parser('list', help='list the built-in hands')
     p.add_argument('--json', action='store_true', help='print JSON')
     p.set_defaults(func=_list)
-    p = sub.add_parser('constants', help='recompute area_max and volume_max (Monte Carlo) of a hand')
+    p = sub.add_parser('constants',
+                       help='recompute area_max and volume_max (Monte Carlo) of a hand')
     p.add_argument('hand', help='hand name or folder')
     p.add_argument('--objects', type=int, default=12, help='random primitive objects (default 12)')
     p.add_argument('--per-object', type=int, default=40,

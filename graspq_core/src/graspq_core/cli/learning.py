@@ -35,7 +35,7 @@ def _load_tries(paths):
 
 def _train(args):
     from tqdm import tqdm
-    from graspq_core.learning import datasets, splits
+    from graspq_core.learning import splits
     from graspq_core.learning.persistence import save_model
     from graspq_core.learning.predictor import GraspSuccessPredictor
     from graspq_core.errors import InputError
@@ -87,7 +87,6 @@ def _f(v):
 
 
 def _score(args):
-    from graspq_core.learning import datasets
     from graspq_core.learning.persistence import _clean, load_model
     predictor = load_model(args.model)
     table = _load_tries(args.data)
@@ -105,7 +104,7 @@ def _score(args):
 
 
 def _report(args):
-    from graspq_core.learning import datasets, zoo
+    from graspq_core.learning import zoo
     from graspq_core.learning.persistence import load_model
     from graspq_core.learning.report import write_report
     from graspq_core.errors import InputError

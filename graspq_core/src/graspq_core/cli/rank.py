@@ -1,4 +1,5 @@
-"""``graspq rank``: "rank grasps for object" in this process, the pipeline of the RankGrasps service."""
+"""``graspq rank``: "rank grasps for object" in this process, the pipeline of the RankGrasps
+service."""
 
 import json
 import math

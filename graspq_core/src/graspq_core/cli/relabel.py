@@ -1,4 +1,5 @@
-"""``graspq relabel BAG --out BAG2``: recompute, re-cluster, relabel and re-predict recorded tries."""
+"""``graspq relabel BAG --out BAG2``: recompute, re-cluster, relabel and re-predict recorded
+tries."""
 
 import json
 

@@ -24,10 +24,12 @@ def package_prefix(package, ament_prefix_path=None):
     """
     if not _PACKAGE_NAME.match(package):
         raise InputError(f"'{package}' is not a valid package name")
-    search = ament_prefix_path if ament_prefix_path is not None else os.environ.get('AMENT_PREFIX_PATH', '')
+    search = (ament_prefix_path if ament_prefix_path is not None
+              else os.environ.get('AMENT_PREFIX_PATH', ''))
     prefixes = [p for p in search.split(os.pathsep) if p]
     if not prefixes:
-        raise InputError('AMENT_PREFIX_PATH is not set: source env.sh (or install/setup.bash) first')
+        raise InputError('AMENT_PREFIX_PATH is not set: source env.sh (or install/setup.bash) '
+                         'first')
     for prefix in prefixes:
         marker = os.path.join(prefix, 'share', 'ament_index', 'resource_index', 'packages', package)
         if os.path.isfile(marker):

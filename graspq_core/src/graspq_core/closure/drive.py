@@ -7,7 +7,6 @@ protocol both call it (docs/hands.md, "Closure").
 from collections import deque
 
 import numpy as np
-import pybullet as pb
 
 
 def _compile_motors(hb):

@@ -119,7 +119,7 @@ class SurfaceIndex:
         points = np.atleast_2d(np.asarray(points, float))
         n = len(points)
         bound = np.full(n, np.inf)
-        for members, tree, _ in self._levels:           # a centroid is a point of the surface
+        for _, tree, _ in self._levels:           # a centroid is a point of the surface
             bound = np.minimum(bound, tree.query(points)[0])
         radius = np.maximum(bound, float(reach))
         out_points, out_faces = np.zeros((n, 3)), np.zeros(n, dtype=np.int64)

@@ -41,7 +41,8 @@ class ClosureSettings:
 
     @classmethod
     def from_config(cls, cfg):
-        """The settings of a simulation config (:func:`graspq_core.simulation.config.load_config`)."""
+        """The settings of a simulation config
+        (:func:`graspq_core.simulation.config.load_config`)."""
         c = cfg.closure
         return cls(dt=float(cfg.physics.timestep),
                    solver_iterations=int(cfg.physics.solver_iterations),

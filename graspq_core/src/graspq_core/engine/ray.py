@@ -243,7 +243,7 @@ class RayEngine:
         self.log.workers_lost += 1
         try:
             self._ray.kill(slot['handle'], no_restart=True)
-        except Exception:       # already gone
+        except Exception:  # noqa: BLE001 - already gone
             pass
         self._new_slot(slot)
 
@@ -253,14 +253,14 @@ class RayEngine:
         for ref in list(self._pending):
             try:
                 self._ray.cancel(ref)
-            except Exception:
+            except Exception:  # noqa: BLE001 - closing is best effort: the task may be done
                 pass
         self._pending.clear()
         for slot in self._slots:
             if slot['alive']:
                 try:
                     self._ray.kill(slot['handle'], no_restart=True)
-                except Exception:
+                except Exception:  # noqa: BLE001 - closing is best effort: the actor may be gone
                     pass
                 slot['alive'] = False
         self._slots = []
@@ -340,7 +340,7 @@ class RayEngine:
                 slot, generation, _, _ = self._pending.pop(ref)
                 try:
                     ray.cancel(ref)
-                except Exception:
+                except Exception:  # noqa: BLE001 - an abandoned task may be done or lost already
                     pass
                 if slot['generation'] == generation:
                     slot['load'] -= 1
@@ -373,7 +373,7 @@ class RayEngine:
                 future.set_result(f.result()[0])
             except ray.exceptions.RayTaskError as exc:
                 future.set_exception(_cause(exc))
-            except Exception as exc:   # worker lost
+            except Exception as exc:  # noqa: BLE001 - anything else is a lost worker
                 future.set_exception(EngineUnavailable(f'a Ray worker died: {_first_line(exc)}'))
 
         inner.add_done_callback(done)

@@ -102,7 +102,7 @@ def annotate(data_dir, n=30, objects=None, seed=0, jobs=None, progress=True, eng
         engine_summary = pool.summary()
     # earlier annotations of other objects are kept
     for column, pick in (('physics_success_rate', 0), ('physics_seconds', 2)):
-        new = table.group_id.map(lambda g: results[g][pick] if g in results else np.nan)
+        new = table.group_id.map(lambda g, pick=pick: results[g][pick] if g in results else np.nan)
         table[column] = new.fillna(table[column]) if column in table else new
     tmp = path + '.tmp'
     table.to_csv(tmp, index=False)

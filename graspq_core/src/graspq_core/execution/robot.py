@@ -2,8 +2,9 @@
 
 The ten steps (:mod:`graspq_core.execution.protocol`) only talk to a :class:`Robot`: move the
 arm, close and open the hand, read the object's pose and the grasp's contacts, wait. One
-implementation drives graspq's own pybullet world (:class:`~graspq_core.execution.sim_robot.SimRobot`,
-the default for campaigns); others may drive a real arm and hand through their controllers.
+implementation drives graspq's own pybullet world
+(:class:`~graspq_core.execution.sim_robot.SimRobot`, the default for campaigns); others may drive
+a real arm and hand through their controllers.
 
 Frames: every pose is a (4, 4) float transform ``world <- frame`` in the robot's fixed frame
 (``world``, z up, REP 103); the hand pose is the hand base frame (the hand URDF's root, +z the
@@ -77,8 +78,9 @@ class Robot(ABC):
     @abstractmethod
     def check_feasible(self, grasp, preshape, lift=0.0):
         """Step 3: can the arm reach ``grasp`` (4, 4; world <- hand base), its pre-grasp and its
-        pose raised by ``lift`` m, clear of the table? Returns ``(reason, q_pre, q_grasp)``, reason one of 'ok',
-        'ik_failed', 'table_collision' (:func:`graspq_core.execution.feasibility.feasible`)."""
+        pose raised by ``lift`` m, clear of the table? Returns ``(reason, q_pre, q_grasp)``,
+        reason one of 'ok', 'ik_failed', 'table_collision'
+        (:func:`graspq_core.execution.feasibility.feasible`)."""
 
     @abstractmethod
     def move_joints(self, q):
@@ -107,7 +109,7 @@ class Robot(ABC):
         """True when the hand (and, unless ``hand_only``, the arm) is within ``distance`` m of
         ``what`` ('object' or 'table')."""
 
-    def halt(self):
+    def halt(self):  # noqa: B027 - optional: only a robot that can fault has work to do
         """Stop the arm where it is and open the hand, after a :class:`RobotFault`; must not
         raise or wait for feedback. The simulation never faults: nothing to do."""
 

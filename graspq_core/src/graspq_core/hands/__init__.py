@@ -5,7 +5,7 @@
 >>> hand.palm_offset, len(hand.preshapes)
 """
 
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 from graspq_core.errors import UnknownNameError
@@ -26,7 +26,7 @@ def list_hands():
     return sorted(p.parent.name for p in HANDS_DIR.glob('*/hand.yaml'))
 
 
-@lru_cache(maxsize=None)
+@cache
 def _load(path):
     return read_hand(path)
 

@@ -40,7 +40,7 @@ def tip_points(hand, config, client):
         hb.place((0, 0, 0), (0, 0, 0, 1))
         hb.reset(config)
         points = []
-        for name, finger in hand.description.get('fingers', {}).items():
+        for finger in hand.description.get('fingers', {}).values():
             link = finger['links'][-1]
             tips = np.atleast_2d(np.asarray(finger['tip'], dtype=float))
             state = pb.getLinkState(hb.body, hb.index['link:' + link],
@@ -163,7 +163,7 @@ def write_constants(hand, values):
         pattern = re.compile(rf'^(\s+{key}:)\s*[^#\n]*', re.MULTILINE)
         if not pattern.search(text):
             raise InputError(f'{path} has no constants.{key} line to update')
-        text = pattern.sub(lambda m: f'{m.group(1)} {value:.6g}', text, count=1)
+        text = pattern.sub(lambda m, value=value: f'{m.group(1)} {value:.6g}', text, count=1)
     path.write_text(text)
     hand.description.setdefault('constants', {}).update(values)
     return path

@@ -158,7 +158,8 @@ class HandModel:
 
     @property
     def mimic(self):
-        """dict follower joint -> (leader joint, multiplier); followers copy leaders in preshapes."""
+        """dict follower joint -> (leader joint, multiplier); followers copy leaders in
+        preshapes."""
         return {k: (v[0], float(v[1])) for k, v in self.description.get('mimic', {}).items()}
 
     @property
@@ -330,7 +331,7 @@ def read_hand(folder):
         raise InputError(f'{yaml_path}: self_collision_exclude names unknown links '
                          f'{sorted(unknown)}')
     try:
-        hand.closing_joints  # builds the closing rule's motors: every name and parameter known
+        _ = hand.closing_joints  # builds the closing rule's motors: every name and parameter known
     except (KeyError, TypeError, ValueError, AttributeError) as exc:
         if isinstance(exc, InputError):
             raise

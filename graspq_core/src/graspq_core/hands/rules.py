@@ -30,7 +30,8 @@ def _breakaway(params):
         prox, dist = finger['proximal'], finger['distal']
         motors.append({'name': finger.get('name', prox), 'stages': [
             {'drive': {prox: 1.0, dist: float(finger.get('ratio', 1.0 / 3.0))},
-             'torque': {prox: float(finger['breakaway_torque']), dist: float(finger['distal_torque'])},
+             'torque': {prox: float(finger['breakaway_torque']),
+                        dist: float(finger['distal_torque'])},
              'hold': {}, 'next_when_blocked': prox},
             {'drive': {dist: float(finger.get('post_ratio', 4.0 / 3.0))},
              'torque': {dist: float(finger['distal_torque'])},
@@ -85,5 +86,6 @@ def build_motors(hand):
         for stage in motor['stages']:
             unknown = (set(stage['drive']) | set(stage['hold'])) - known
             if unknown:
-                raise InputError(f'hand {hand.name}: closing names unknown joints {sorted(unknown)}')
+                raise InputError(f'hand {hand.name}: closing names unknown joints '
+                                 f'{sorted(unknown)}')
     return motors

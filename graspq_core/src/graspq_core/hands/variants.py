@@ -130,7 +130,7 @@ def _apply_yaml(description, edit, value):
         for key in keys[:-1]:
             node = node[int(key)] if isinstance(node, list) else node[key]
         last = int(keys[-1]) if isinstance(node, list) else keys[-1]
-        node[last]  # noqa: B018  (the target must exist)
+        node[last]  # the target must exist
         node[last] = float(value)
     except (KeyError, IndexError, ValueError, TypeError):
         raise InputError(f'YAML edit path {edit["yaml"]!r} does not name a number') from None

@@ -10,7 +10,8 @@ Views (all drop UNKNOWN tries, which carry no outcome, thesis footnote 2):
 
 Signals: QM (the seven independent metrics), QMO (+ object volume, mass), QMG (+ gravity vector),
 QMOG (all twelve); QFOG (all ten metrics, force closure, object and gravity: sixteen; QC1 and
-force closure are what the thesis ranks by, and both are known before execution). Metrics may be NaN (undefined for a grasp); the classifiers impute them inside
+force closure are what the thesis ranks by, and both are known before execution). Metrics may be
+NaN (undefined for a grasp); the classifiers impute them inside
 their pipelines (median of the training data, :mod:`graspq_core.learning.zoo`), so a table with NaN
 metrics is valid input.
 """

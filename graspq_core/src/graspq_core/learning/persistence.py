@@ -162,7 +162,7 @@ def _load_models(model_path, expected_tasks):
     import skops.io as sio
     try:
         untrusted = sio.get_untrusted_types(file=model_path)
-    except Exception as exc:  # skops raises many kinds on a file that is not its format
+    except Exception as exc:  # noqa: BLE001 - skops raises many kinds on a file not its format
         raise InputError(f'{model_path}: not a readable skops model file '
                          f'({type(exc).__name__})') from None
     foreign = sorted(set(untrusted) - set(TRUSTED_TYPES))
@@ -171,7 +171,7 @@ def _load_models(model_path, expected_tasks):
                          + (f' (and {len(foreign) - 1} more)' if len(foreign) > 1 else ''))
     try:
         models = sio.load(model_path, trusted=list(untrusted))
-    except Exception as exc:
+    except Exception as exc:  # noqa: BLE001 - as above, for a file whose content is broken
         raise InputError(f'{model_path}: corrupt skops model file ({type(exc).__name__})') from None
     if not isinstance(models, dict) or sorted(models) != sorted(expected_tasks):
         raise InputError(f'{model_path}: does not hold the sub-models {", ".join(expected_tasks)}')

@@ -106,7 +106,7 @@ class GraspSuccessPredictor(BaseEstimator):
         self.single_metric_rules_ = evaluation.fit_single_metric_rules(table, self.source)
         self.best_single_metric_ = evaluation.best_rule(self.single_metric_rules_)
         self.training_summary_ = datasets.summary(table)
-        self.fitted_at_ = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')
+        self.fitted_at_ = datetime.datetime.now(datetime.UTC).isoformat(timespec='seconds')
         return self
 
     def _fit_task(self, task, X, y, table, names, progress):

@@ -1,4 +1,5 @@
-"""From a grasp (contacts, joints, hand, object) to its metrics: the one entry with one error policy.
+"""From a grasp (contacts, joints, hand, object) to its metrics: the one entry with one error
+policy.
 
 The static closure, step 5 of the lift protocol, the ranking pipeline and relabelling all
 evaluate grasps through :func:`evaluate_contacts`. The object gives the reference point p (its
@@ -53,7 +54,8 @@ def evaluate_contacts(obj, hand, contacts, joints=None, friction=None, cone_edge
                               np.array([c.normal for c in contacts], dtype=float),
                               np.asarray(obj.center, dtype=float), float(obj.distance_max),
                               joints=joints or None,
-                              contact_joints=[tuple(c.joints) for c in contacts] if joints else None,
+                              contact_joints=([tuple(c.joints) for c in contacts]
+                                              if joints else None),
                               area_max=hand.area_max, volume_max=hand.volume_max, friction=mu,
                               cone_edges=cone_edges, normalizer=normalizer)
     except InputError as exc:

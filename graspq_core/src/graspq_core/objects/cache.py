@@ -2,7 +2,8 @@
 
 pybullet's ``createCollisionShape(GEOM_MESH, fileName=...)`` turns every ``o`` group of an OBJ
 file into one convex hull for a dynamic body; a concave triangle mesh
-(``flags=GEOM_FORCE_CONCAVE_TRIMESH``) is only valid for fixed bodies. So each object gets two files: the mesh itself (one group), and its
+(``flags=GEOM_FORCE_CONCAVE_TRIMESH``) is only valid for fixed bodies. So each object gets two
+files: the mesh itself (one group), and its
 convex parts (one group per part), which is what a body dropped free on a table needs.
 
 Files are named by a hash of the mesh, written atomically (parallel workers may race to write the

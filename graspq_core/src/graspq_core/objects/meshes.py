@@ -76,7 +76,7 @@ def read_mesh(path, scale=1.0):
     _check_format(path)
     try:
         mesh = trimesh.load(str(path), force='mesh', process=False)
-    except Exception as exc:  # trimesh raises many types for corrupt files
+    except Exception as exc:  # noqa: BLE001 - trimesh raises many types for corrupt files
         reason = str(exc).splitlines()[0][:120] if str(exc) else type(exc).__name__
         raise InputError(f'{path}: not a readable {path.suffix[1:].upper()} mesh '
                          f'({reason})') from None

@@ -214,8 +214,8 @@ class World:
         exclude_pairs(self.mhand)
         self.hand_com = _inertial_offset(self.hand_body, c)
         mu = float(cfg.friction.hand_object)
-        arm_links = range(-1, pb.getNumJoints(self.arm, physicsClientId=c)) if self.arm is not None \
-            else ()
+        arm_links = (range(-1, pb.getNumJoints(self.arm, physicsClientId=c))
+                     if self.arm is not None else ())
         for link in self.mhand.link_names:
             # bullet multiplies spinning coefficients too: 1 here makes the object's value the
             # pair value (left at pybullet's 0, any object value would be void). Not rolling:
