@@ -9,6 +9,6 @@ from graspq_core.bags.reader import bag_info, read_messages, read_raw, read_trie
 from graspq_core.bags.msgtypes import make_message, msg_dir, read_msg_definitions, typestore
 from graspq_core.bags.writer import TOPIC_NAMES, TOPICS, BagWriter, TryStream
 
-__all__ = ['BagWriter', 'TryStream', 'TOPICS', 'TOPIC_NAMES', 'read_tries', 'read_messages', 'read_raw',
-           'bag_info', 'to_dict', 'to_message', 'from_message', 'typestore', 'make_message',
-           'msg_dir', 'read_msg_definitions']
+__all__ = ['BagWriter', 'TryStream', 'TOPICS', 'TOPIC_NAMES', 'read_tries', 'read_messages',
+           'read_raw', 'bag_info', 'to_dict', 'to_message', 'from_message', 'typestore',
+           'make_message', 'msg_dir', 'read_msg_definitions']
