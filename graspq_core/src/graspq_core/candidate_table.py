@@ -11,6 +11,7 @@ import json
 import math
 import os
 import time
+from typing import Any
 
 import numpy as np
 
@@ -90,7 +91,7 @@ def done_ids(path):
         return {row['candidate_id'] for row in reader}
 
 
-_WORKER = {}
+_WORKER: dict[str, Any] = {}
 
 
 def _init_worker(obj, hand, orientation_id=0):

@@ -16,6 +16,7 @@ import hashlib
 import json
 import threading
 from dataclasses import asdict, dataclass, field
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -23,6 +24,9 @@ from scipy.spatial.transform import Rotation
 from graspq_core import geometry
 from graspq_core.errors import InputError
 from graspq_core.types import Pose
+
+if TYPE_CHECKING:
+    from graspq_core.objects.model import ObjectModel
 
 METHODS = ('rays', 'random')
 
@@ -96,7 +100,7 @@ class CandidateParams:
     method: str = 'rays'
     n_directions: int = 8
     margin: float = 0.01
-    up: tuple = None
+    up: tuple | None = None
     max_rise: float = 0.2
 
     def validate(self):
@@ -144,7 +148,8 @@ class Candidate:
 
     def as_row(self):
         """The candidate's columns of ``candidates.csv`` (ids, pose, preshape, approach)."""
-        row = {'candidate_id': self.id, 'object_id': self.object_id, 'hand': self.hand}
+        row: dict[str, Any] = {'candidate_id': self.id, 'object_id': self.object_id,
+                               'hand': self.hand}
         row.update(zip(('pose_x', 'pose_y', 'pose_z'), map(float, self.pose.position)))
         row.update(zip(('pose_qx', 'pose_qy', 'pose_qz', 'pose_qw'),
                        map(float, self.pose.quaternion)))
@@ -350,7 +355,8 @@ def _random_samples(obj, params, n_preshapes, rng):
     return s
 
 
-def generate_candidates(obj, hand, params=None, seed=0):
+def generate_candidates(obj: 'ObjectModel', hand: Any, params: CandidateParams | None = None,
+                        seed: int = 0) -> list[Candidate]:
     """Grasp candidates for an object and a hand.
 
     Parameters

@@ -27,6 +27,7 @@ import threading
 from dataclasses import asdict
 from functools import lru_cache
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -173,7 +174,7 @@ def forget_tables():
 
 
 # --- closing on all cores ----------------------------------------------------------------------
-_WORKER = {}
+_WORKER: dict[str, Any] = {}
 
 
 def _init_worker(obj, hand_ref):
@@ -262,7 +263,7 @@ def build(obj, hand, params, seed=0, jobs=None, engine=None, orientation_ids=(0,
         closures(table, obj, hand, table.candidates, o, jobs, engine=engine)
     if not todo and not table.path.exists():
         table.save()
-    statuses = {}
+    statuses: dict[str, int] = {}
     for r in table.results.values():
         statuses[r.status] = statuses.get(r.status, 0) + 1
     return {'object': obj.id, 'hand': hand.name, 'key': table.key, 'path': str(table.path),
@@ -294,10 +295,10 @@ def _pack(candidates, results):
     for name in ('alpha', 'standoff', 'roll'):
         a[f'approach_{name}'] = np.array([c.approach[name] for c in candidates], dtype=float)
     index = {c.id: i for i, c in enumerate(candidates)}
-    done = [(index[cid], o, r) for (cid, o), r in sorted(results.items()) if cid in index]
-    a['closed'] = np.array([i for i, _, _ in done], dtype=int)
-    a['orientation'] = np.array([o for _, o, _ in done], dtype=int)
-    done = [(i, r) for i, _, r in done]
+    posed = [(index[cid], o, r) for (cid, o), r in sorted(results.items()) if cid in index]
+    a['closed'] = np.array([i for i, _, _ in posed], dtype=int)
+    a['orientation'] = np.array([o for _, o, _ in posed], dtype=int)
+    done = [(i, r) for i, _, r in posed]
     a['status'] = np.array([r.status for _, r in done], dtype=str).reshape(-1)
     a['steps'] = np.array([r.steps for _, r in done], dtype=int)
     a['info'] = np.array([_json_info(r.info) for _, r in done], dtype=str).reshape(-1)

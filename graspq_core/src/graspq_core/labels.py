@@ -15,6 +15,7 @@ and the nodes all label the same way.
 
 from collections import Counter
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -89,7 +90,7 @@ def labels_by(keys, scores):
     -------
     dict key -> label ('' for a set without a valid try)
     """
-    by_key = {}
+    by_key: dict[Any, list[str]] = {}
     for key, score in zip(keys, scores):
         by_key.setdefault(key, []).append(score)
     return {key: label(values) for key, values in by_key.items()}
@@ -175,7 +176,7 @@ class ClusterSummary:
     score: str
     label: str
     metrics: dict = field(default_factory=dict)
-    gravity: np.ndarray = None
+    gravity: np.ndarray | None = None
 
 
 def summarize(records):

@@ -9,13 +9,21 @@ import math
 import numbers
 import threading
 from collections import Counter
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pybullet as pb
 
 from graspq_core.errors import InputError
 from graspq_core.metrics.adapters import evaluate_contacts
+from graspq_core.types import Pose
+
+if TYPE_CHECKING:
+    from graspq_core.candidates import Candidate
+    from graspq_core.closure import ClosureResult
+    from graspq_core.learning.predictor import GraspSuccessPredictor
 
 
 @dataclass
@@ -91,8 +99,8 @@ class GraspPipeline:
             return self._hands[name]
 
     # --- stages ---------------------------------------------------------------------------------
-    def generate(self, object_id, hand, max_candidates=0, seed=0, object_pose=None,
-                 clearance=0.01):
+    def generate(self, object_id: str, hand: str, max_candidates: int = 0, seed: int = 0,
+                 object_pose: Pose | None = None, clearance: float = 0.01) -> list['Candidate']:
         """Candidates for an object and hand (thesis 3.4). Returns list[candidates.Candidate].
 
         See :meth:`generate_counted` for ``object_pose`` and ``clearance``.
@@ -100,8 +108,9 @@ class GraspPipeline:
         return self.generate_counted(object_id, hand, max_candidates, seed, object_pose,
                                      clearance)[0]
 
-    def generate_counted(self, object_id, hand, max_candidates=0, seed=0, object_pose=None,
-                         clearance=0.01):
+    def generate_counted(self, object_id: str, hand: str, max_candidates: int = 0,
+                         seed: int = 0, object_pose: Pose | None = None,
+                         clearance: float = 0.01) -> tuple[list['Candidate'], int]:
         """(candidates, n_dropped): candidates for an object and hand, and how many were dropped.
 
         object_pose : types.Pose or None, the object's pose in a frame whose z is up (world,
@@ -181,8 +190,9 @@ class GraspPipeline:
         return table_for(self.object(object_id), self.hand(hand), max_candidates, seed,
                          self.params_for(object_id, max_candidates, orientation_id))
 
-    def closures(self, object_id, hand, candidates, max_candidates=0, seed=0, orientation_id=0,
-                 table_orientation=None):
+    def closures(self, object_id: str, hand: str, candidates: Sequence['Candidate'],
+                 max_candidates: int = 0, seed: int = 0, orientation_id: int = 0,
+                 table_orientation: int | None = None) -> list['ClosureResult']:
         """Closures of the table's ``candidates`` in resting pose ``orientation_id``: stored ones
         reused, missing ones closed on all cores and stored
         (:func:`graspq_core.grasp_tables.closures`); without tables, :meth:`evaluate`. Returns
@@ -196,7 +206,8 @@ class GraspPipeline:
                          orientation_id, self.jobs)
         return [replace(r, info=dict(r.info)) for r in found]
 
-    def evaluate(self, object_id, candidates, friction=0.0, orientation_id=0):
+    def evaluate(self, object_id: str, candidates: Sequence['Candidate'], friction: float = 0.0,
+                 orientation_id: int = 0) -> list['ClosureResult']:
         """Close each candidate's hand on the object resting in stable pose ``orientation_id``
         (:func:`graspq_core.closure.close_candidate`). Returns list[closure.ClosureResult]."""
         from graspq_core.closure import ClosureResult, close_candidate
@@ -207,6 +218,7 @@ class GraspPipeline:
                 hand = self.hand(candidate.hand)
                 result = close_candidate(obj, hand, candidate, orientation_id)
                 if friction and result.status == 'ok':
+                    assert result.grasp is not None  # a closure that is 'ok' has its grasp
                     evaluated = evaluate_contacts(obj, hand, result.grasp.contacts,
                                                   result.grasp.joints, friction)
                     result.metrics = None if evaluated.error else evaluated
@@ -216,7 +228,8 @@ class GraspPipeline:
         return results
 
     @staticmethod
-    def predict(predictor, feature_rows):
+    def predict(predictor: 'GraspSuccessPredictor',
+                feature_rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
         """Predictions for rows of metric values (dicts QA1..QD2 [+ context]).
 
         Returns list of dict: class, p_robust, p_fragile, p_futile, success_probability.
@@ -254,9 +267,10 @@ class GraspPipeline:
         return cache.get((object_id, variant, model.name),
                          lambda: ReachabilityChecker(obj, model))
 
-    def rank(self, object_id, hand, predictor, max_grasps, min_success_probability=0.0,
-             max_candidates=0, seed=0, object_pose=None, object_mass=None,
-             reachable_only=True):
+    def rank(self, object_id: str, hand: str, predictor: 'GraspSuccessPredictor', max_grasps: int,
+             min_success_probability: float = 0.0, max_candidates: int = 0, seed: int = 0,
+             object_pose: Pose | None = None, object_mass: float | None = None,
+             reachable_only: bool = True) -> tuple[list['RankedGrasp'], int, int]:
         """Generate, close, predict and sort by predicted success (highest first).
 
         See :meth:`rank_detailed`; returns (list[RankedGrasp], n_candidates, n_evaluated).
@@ -266,9 +280,11 @@ class GraspPipeline:
                                     object_mass, reachable_only)
         return result.ranked, result.n_candidates, result.n_evaluated
 
-    def rank_detailed(self, object_id, hand, predictor, max_grasps, min_success_probability=0.0,
-                      max_candidates=0, seed=0, object_pose=None, object_mass=None,
-                      reachable_only=True):
+    def rank_detailed(self, object_id: str, hand: str, predictor: 'GraspSuccessPredictor',
+                      max_grasps: int, min_success_probability: float = 0.0,
+                      max_candidates: int = 0, seed: int = 0, object_pose: Pose | None = None,
+                      object_mass: float | None = None,
+                      reachable_only: bool = True) -> 'Ranking':
         """Generate, close, keep what the arm can execute, predict and sort by predicted success.
 
         Parameters
@@ -304,23 +320,23 @@ class GraspPipeline:
             if r.status != 'ok' or r.metrics is None:
                 dropped[r.status if r.status != 'ok' else 'no_metrics'] += 1
                 continue
-            usable.append((executable(c, r), r))
+            usable.append((executable(c, r), r, r.metrics))
         obj = self.object(object_id)
         context = ranking_context(obj, object_pose, object_mass)
-        rows = [{**r.metrics.raw, 'force_closure': r.metrics.force_closure, **context}
-                for _, r in usable]
+        rows = [{**m.raw, 'force_closure': m.force_closure, **context} for _, _, m in usable]
         predictions = self.predict(predictor, rows)
         order = sorted(range(len(usable)), key=lambda i: -predictions[i]['success_probability'])
         # the arm's checks cost more than the rest of a table lookup: they run in predicted order
         # (predictions do not depend on them) until max_grasps reachable grasps are found
-        ranked, unreachable = [], 0
+        ranked: list[Any] = []
+        unreachable = 0
         for i in order:
             if predictions[i]['success_probability'] < min_success_probability:
                 dropped['below_min_success'] += 1
                 continue
             if len(ranked) >= max_grasps:
                 break
-            c, r = usable[i]
+            c, r, _ = usable[i]
             reach = None
             if object_pose is not None and reachable_only:
                 reach = self.reachability(object_id, hand).check(c, object_pose.matrix())

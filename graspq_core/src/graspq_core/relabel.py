@@ -11,6 +11,7 @@ is only read.
 import dataclasses
 import os
 import threading
+from typing import Any
 
 import numpy as np
 import pybullet as pb
@@ -143,7 +144,7 @@ def relabel_bag(bag, out_bag, model=None, friction=FRICTION, cone_edges=CONE_EDG
         r.cluster_id = constants.cluster_id(r.candidate_id, r.orientation_id, r.variant)
         r.group_id = constants.group_id(r.candidate_id)
     clusters, groups = record_labels(new, 'cluster_id'), record_labels(new, 'group_id')
-    predictions = [None] * len(new)
+    predictions: list[Any] = [None] * len(new)
     if model:
         from graspq_core.learning import load_model
         predictor = load_model(model)

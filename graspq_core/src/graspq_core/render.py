@@ -80,7 +80,7 @@ def render_grasp(result, obj, path, client=None, size=(640, 480), yaw=None, pitc
     rgb = np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))[:, :, :3]
     fig = Figure(figsize=(width / 100, height / 100), dpi=100)
     FigureCanvasAgg(fig)  # drawn on its own Agg canvas: pyplot's backend is left alone
-    ax = fig.add_axes([0, 0, 1, 1])
+    ax = fig.add_axes((0, 0, 1, 1))
     ax.imshow(rgb)
     ax.set_axis_off()
     contacts = result.grasp.contacts if result.grasp is not None else []

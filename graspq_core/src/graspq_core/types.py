@@ -95,9 +95,9 @@ class Grasp:
 
     contacts: list = field(default_factory=list)
     joints: list = field(default_factory=list)
-    hand_pose: Pose = None
+    hand_pose: Pose | None = None
     joint_names: tuple = ()
-    joint_positions: np.ndarray = None
+    joint_positions: np.ndarray | None = None
 
 
 
@@ -134,7 +134,7 @@ class ExperimentalGrasp:
     true_object_pose: Pose
     hand_pose: Pose
     joint_names: tuple = ()
-    joint_positions: np.ndarray = None
+    joint_positions: np.ndarray | None = None
     contacts: list = field(default_factory=list)
     metrics: dict = field(default_factory=dict)
     metrics_normalized: dict = field(default_factory=dict)

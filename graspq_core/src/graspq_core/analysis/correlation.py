@@ -9,6 +9,8 @@ to the earlier metric in the table order. With the thesis's Spearman values this
 {QA1, QA2, QA3}, as the thesis does.
 """
 
+from typing import Any
+
 import numpy as np
 import pandas as pd
 from scipy.sparse import csr_matrix
@@ -72,7 +74,7 @@ def correlated_groups(corr, cut=DEFAULT_CUT):
     strong = np.nan_to_num(np.abs(corr.to_numpy(dtype=float)), nan=0.0) >= cut
     np.fill_diagonal(strong, False)
     _, labels = connected_components(csr_matrix(strong), directed=False)
-    groups = {}
+    groups: dict[Any, list[str]] = {}
     for name, label in zip(names, labels):
         groups.setdefault(label, []).append(name)
     return sorted(groups.values(), key=lambda g: names.index(g[0]))

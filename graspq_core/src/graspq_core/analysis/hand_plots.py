@@ -31,7 +31,7 @@ def class_share_bars(shares, path, title='Predicted grasp classes per hand'):
         ax.bar(x, heights, 0.6, bottom=bottom, color=CLASS_COLOURS[name], label=name.title())
         for xi, b, h in zip(x, bottom, heights):
             if h >= 0.06:
-                ax.text(xi, b + h / 2, f'{h:.2f}', ha='center', va='center', fontsize=7)
+                ax.text(float(xi), b + h / 2, f'{h:.2f}', ha='center', va='center', fontsize=7)
         bottom += heights
     ax.set_xticks(x)
     ax.set_xticklabels([str(i) for i in shares.index], rotation=20, ha='right', fontsize=7)

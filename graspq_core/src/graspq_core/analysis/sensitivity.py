@@ -17,6 +17,7 @@ Non-finite values are left out per metric.
 
 import copy
 import dataclasses
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -285,9 +286,11 @@ class SensitivityRun:
                     for k in DISCARD_REASONS})
 
 
-def _with_pose(candidate, pose, suffix):
+def _with_pose(candidate: Any, pose: Any, suffix: str) -> Any:
     """A copy of a candidate with another hand pose (and an id that says it is a variation)."""
-    if dataclasses.is_dataclass(candidate):
+    # a flag, not the call in the if: the call would narrow candidate to a bare DataclassInstance
+    is_dc = dataclasses.is_dataclass(candidate)
+    if is_dc:
         names = {f.name for f in dataclasses.fields(candidate)}
         changes = {'pose': pose}
         if 'id' in names:
@@ -327,10 +330,10 @@ class ReferenceOutcome:
     discarded : dict reason -> int, variations left out
     """
 
-    reason: str = None
-    x0: np.ndarray = None
-    values: np.ndarray = None
-    distances: np.ndarray = None
+    reason: str | None = None
+    x0: np.ndarray | None = None
+    values: np.ndarray | None = None
+    distances: np.ndarray | None = None
     n_generated: int = 0
     discarded: dict = dataclasses.field(default_factory=lambda: dict.fromkeys(DISCARD_REASONS, 0))
 
@@ -419,7 +422,7 @@ def run_sensitivity(obj, hand, references, n=50, seed=0, close=None,
     return _assemble_run(obj, hand, references, outcomes, names)
 
 
-_SHARED = {}
+_SHARED: dict[str, Any] = {}
 
 
 def _init_shared(shared):

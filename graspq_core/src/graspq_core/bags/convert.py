@@ -11,6 +11,7 @@ and joint names in the message (the decimal index when the name list does not ho
 """
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -87,7 +88,7 @@ def to_dict(record):
     if len(positions) and len(positions) != len(names):
         raise InputError(f'{len(positions)} joint positions for {len(names)} joint names')
     stamp = record.stamp
-    metrics = {}
+    metrics: dict[str, Any] = {}
     for name in METRIC_NAMES:
         metrics[name.lower()] = float(record.metrics.get(name, math.nan))
         metrics[f'{name.lower()}_normalized'] = float(record.metrics_normalized.get(name, math.nan))

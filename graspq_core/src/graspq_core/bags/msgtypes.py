@@ -8,6 +8,7 @@ copy shipped as package data (``graspq_core/data/msg``, kept identical by a test
 import functools
 import os
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -98,7 +99,7 @@ def make_message(store, msgtype, values=None):
 
 
 # (id(store), msgtype) -> (store, build function); the store is kept so that its id stays unique
-_BUILDERS = {}
+_BUILDERS: dict[tuple[int, str], Any] = {}
 
 
 def _builder(store, msgtype):

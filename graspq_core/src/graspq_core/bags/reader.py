@@ -5,6 +5,7 @@ of the ``.msg`` files) is needed to read a bag, including ``graspq_msgs`` types.
 """
 
 from pathlib import Path
+from typing import Any
 
 from graspq_core.bags.convert import EXPERIMENTAL_GRASP, from_message
 from graspq_core.bags.metadata import read_metadata
@@ -134,8 +135,9 @@ def bag_info(bag_path):
         start, end = (int(reader.start_time), int(reader.end_time)) if count else (0, 0)
     finally:
         reader.close()
-    info = {'path': str(path), 'version': None, 'storage_identifier': 'mcap', 'ros_distro': None,
-            'files': [path.name], 'size_bytes': path.stat().st_size if path.is_file() else 0}
+    info: dict[str, Any] = {
+        'path': str(path), 'version': None, 'storage_identifier': 'mcap', 'ros_distro': None,
+        'files': [path.name], 'size_bytes': path.stat().st_size if path.is_file() else 0}
     if path.is_dir():
         md = read_metadata(path)
         info.update(version=md.get('version'), storage_identifier=md.get('storage_identifier'),

@@ -11,6 +11,7 @@ import re
 import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from graspq_core.bags import metadata as meta
 from graspq_core.bags.convert import (EXPERIMENTAL_GRASP, pose_stamped_dict, seconds_to_ns,
@@ -78,7 +79,7 @@ class BagWriter:
         self.static_transforms = list(static_transforms)
         self.append = append
         self.tries_written = 0
-        self._store = None
+        self._store: Any = None  # the type store, while open
 
     # -- lifecycle -------------------------------------------------------------------------
     def open(self):
@@ -164,7 +165,7 @@ class BagWriter:
             out.append((seconds_to_ns(t), 'joint_states', self._serialize('joint_states', {
                 'header': {'stamp': time_dict(t)}, 'name': [str(n) for n in names],
                 'position': [] if positions is None else positions})))
-        tf_times = {}
+        tf_times: dict[float, list] = {}
         for t, p in stream.true_object_poses:
             tf_times.setdefault(t, [None, None])[0] = p
         for t, p in stream.hand_poses:
@@ -203,7 +204,7 @@ class BagWriter:
                 storage.add_msgtype(t['connection'])
                 added.add(t['type'])
             storage.add_connection(t['connection'], t['qos_text'])
-        counts = {}
+        counts: dict[str, int] = {}
         by_key = {t['key']: t for t in self._topics}
         for t_ns, key, data in static + messages:
             storage.write(by_key[key]['connection'], t_ns, data)

@@ -17,6 +17,7 @@ import signal
 import subprocess
 import sys
 import time
+from typing import Any
 
 from graspq_core.cli.run import find_executable, package_prefix
 from graspq_core.errors import InputError
@@ -69,7 +70,8 @@ def _split_overrides(extra_args):
     as rcl reads them.
     """
     import yaml
-    per_node, common = {}, {}
+    per_node: dict[str, dict[str, Any]] = {}
+    common: dict[str, Any] = {}
     args = list(extra_args)
     rest_args = []
     i = 0

@@ -15,6 +15,7 @@ Conventions and the choices behind them: docs/hands.md, "Closure".
 
 import os
 import threading
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -28,12 +29,18 @@ from graspq_core.hands import load_hand
 from graspq_core.metrics.adapters import evaluate_contacts
 from graspq_core.types import Grasp, Joint, Pose
 
+if TYPE_CHECKING:
+    from graspq_core.candidates import Candidate
+    from graspq_core.hands.model import HandModel
+    from graspq_core.objects.model import ObjectModel
+    from graspq_core.simulation.world import World
+
 #: Armless worlds a thread keeps (one pybullet client each), least recently used closed first.
 MAX_WORLDS = 8
 _LOCAL = threading.local()
 
 
-def closure_world(obj, hand, config=None):
+def closure_world(obj: 'ObjectModel', hand: 'HandModel', config: Any = None) -> 'World':
     """This thread's world without an arm for closing ``hand`` on ``obj`` (built once; threads
     never share a pybullet client).
 
@@ -149,8 +156,9 @@ def approach_to_contact(world, grasp, standoff, settings):
     return at.copy()
 
 
-def close_candidate(obj, hand, candidate, orientation_id=0, world=None, config=None,
-                    metrics=True):
+def close_candidate(obj: 'ObjectModel', hand: 'HandModel | str', candidate: 'Candidate',
+                    orientation_id: int = 0, world: 'World | None' = None, config: Any = None,
+                    metrics: bool = True) -> ClosureResult:
     """Close a hand on an object resting in stable pose ``orientation_id``, from a candidate.
 
     Parameters
@@ -195,7 +203,7 @@ def close_candidate(obj, hand, candidate, orientation_id=0, world=None, config=N
         raise InputError(f"closure approach must be 'contact' or 'pose', not {settings.approach!r}")
     world.place_hand(grasp)
     in_object = np.linalg.inv(rest) @ grasp
-    info = {'orientation_id': int(orientation_id)}
+    info: dict[str, Any] = {'orientation_id': int(orientation_id)}
     if in_collision(world.client, world.hand_body, world.object_body, settings.penetration_tol) \
             or _palm_inside(obj, hand, in_object):
         info['with'] = 'object'

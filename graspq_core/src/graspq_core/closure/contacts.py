@@ -41,7 +41,7 @@ def read_contacts(client, hand_body, object_body, link_names, link_chains, conta
     normal force (N)
     """
     raw = pb.getContactPoints(bodyA=hand_body, bodyB=object_body, physicsClientId=client)
-    per_link = {}
+    per_link: dict[str, list] = {}
     for c in raw:
         if c[_DISTANCE] > contact_distance or c[_LINK_A] not in link_names:
             continue
@@ -66,7 +66,7 @@ def read_contacts(client, hand_body, object_body, link_names, link_chains, conta
 def _merge(items, radius):
     """Greedy groups of (point, normal, force): a point joins the first group whose first point
     is closer than ``radius``. Returns list of (points, normals, summed force)."""
-    groups = []
+    groups: list[list] = []
     for point, normal, force in items:
         for g in groups:
             if np.linalg.norm(g[0][0] - point) < radius:

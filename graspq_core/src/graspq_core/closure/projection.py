@@ -131,15 +131,16 @@ class SurfaceIndex:
         return out_points, out_faces, np.linalg.norm(out_points - points, axis=1)
 
     def _closest_chunk(self, points, radius, facing):
-        rows, cols = [], []
+        row_parts, col_parts = [], []
         for members, tree, rmax in self._levels:
             lists = tree.query_ball_point(points, radius + rmax)
             counts = np.fromiter((len(x) for x in lists), dtype=np.int64, count=len(lists))
             if counts.sum() == 0:
                 continue
-            rows.append(np.repeat(np.arange(len(points)), counts))
-            cols.append(members[np.concatenate([np.asarray(x, dtype=np.int64) for x in lists])])
-        rows, cols = np.concatenate(rows), np.concatenate(cols)
+            row_parts.append(np.repeat(np.arange(len(points)), counts))
+            col_parts.append(
+                members[np.concatenate([np.asarray(x, dtype=np.int64) for x in lists])])
+        rows, cols = np.concatenate(row_parts), np.concatenate(col_parts)
         tri = self.triangles[cols]
         q = closest_on_triangles(points[rows], tri[:, 0], tri[:, 1], tri[:, 2])
         d = np.linalg.norm(q - points[rows], axis=1)

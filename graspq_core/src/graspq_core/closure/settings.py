@@ -1,8 +1,12 @@
 """Settings and results of closing a hand on an object."""
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from graspq_core.types import Grasp
+
+if TYPE_CHECKING:
+    from graspq_core.metrics.evaluate import MetricResult
 
 STATUSES = ('ok', 'in_collision', 'no_contact')
 
@@ -65,7 +69,7 @@ class ClosureResult:
     """
 
     status: str
-    grasp: Grasp = None
-    metrics: object = None
+    grasp: Grasp | None = None
+    metrics: 'MetricResult | None' = None
     steps: int = 0
     info: dict = field(default_factory=dict)

@@ -39,7 +39,7 @@ class EngineChoice:
     'auto'; 'local'; HOST:PORT; ray://HOST:PORT)."""
 
     name: str = 'local'
-    address: str = None
+    address: str | None = None
 
     def __post_init__(self):
         if self.name not in ENGINES:

@@ -26,6 +26,7 @@ import os
 import socket
 import time
 import weakref
+from typing import Any
 
 from graspq_core.engine import shipping
 from graspq_core.engine.local import EngineUnavailable, _units
@@ -37,7 +38,7 @@ LOCAL, AUTO = 'local', 'auto'
 #: The object store of a Ray instance this engine starts on this machine (bytes).
 LOCAL_OBJECT_STORE = 512 * 1024 ** 2
 #: the RayEngines of this process that have started (for monitoring and tests)
-_LIVE = weakref.WeakSet()
+_LIVE: weakref.WeakSet['RayEngine'] = weakref.WeakSet()
 
 
 def live_engines():
@@ -94,7 +95,8 @@ def connect(address=None, num_cpus=None):
     ray = _import_ray()
     if address not in (LOCAL, AUTO):
         _check_reachable(address)
-    kwargs = {'include_dashboard': False, 'log_to_driver': False, 'configure_logging': False}
+    kwargs: dict[str, Any] = {'include_dashboard': False, 'log_to_driver': False,
+                              'configure_logging': False}
     if address == LOCAL:
         kwargs.update(num_cpus=max(int(num_cpus or 0), os.cpu_count() or 1),
                       object_store_memory=LOCAL_OBJECT_STORE)
@@ -151,9 +153,9 @@ class RayEngine:
         self.depth = max(1, int(depth))
         self.max_attempts = max(1, int(max_attempts))
         self.log = TaskLog()
-        self._ray = None
+        self._ray: Any = None
         self._args_ref = None
-        self._actor_class = None
+        self._actor_class: Any = None
         self._slots = []          # per slot: dict handle, pid, label, generation, load, alive
         self._pending = {}        # ObjectRef -> (slot, its generation then, index, task)
 
@@ -195,6 +197,7 @@ class RayEngine:
             self._actor_class = self._ray.remote(num_cpus=1, max_restarts=0,
                                                  max_task_retries=0)(_Worker)
         _LIVE.add(self)
+        assert self.jobs is not None  # known from the first connection on
         want = min(self.jobs, self.jobs if workers is None else max(1, int(workers)))
         new = []
         while sum(s['alive'] for s in self._slots) < want:
@@ -292,7 +295,7 @@ class RayEngine:
         self.start(len(tasks))
         ray = self._ray
         queue = collections.deque(enumerate(tasks))
-        attempts = collections.Counter()
+        attempts: collections.Counter = collections.Counter()
         try:
             while self._pending or queue:
                 self._dispatch(fn, queue)
@@ -364,7 +367,7 @@ class RayEngine:
         resubmission: a lost worker fails the future)."""
         self.start()
         slot = min((s for s in self._slots if s['alive']), key=lambda s: s['load'])
-        future = concurrent.futures.Future()
+        future: concurrent.futures.Future = concurrent.futures.Future()
         inner = slot['handle'].call.remote(_call_args, (fn, args)).future()
         ray = self._ray
 

@@ -31,7 +31,7 @@ import time
 from dataclasses import dataclass
 
 #: this process's worker label, set on first use
-_LABEL = []
+_LABEL: list[str] = []
 
 
 def worker_label():
@@ -106,7 +106,7 @@ class TaskLog:
         records = [r for r in self.records if batch is None or r.batch == batch]
         wall = self.wall_s if batch is None else self.walls.get(batch, 0.0)
         work = sum(r.work_s for r in records)
-        by_worker = {}
+        by_worker: dict[str, list] = {}
         for r in records:
             by_worker.setdefault(r.worker, []).append(r)
         gaps = []

@@ -75,22 +75,22 @@ class CampaignSpec:
     object_spec: dict
     hand: str
     top: int = 5
-    candidates_path: str = None
+    candidates_path: str | None = None
     generate: int = 200
     selection: str = 'best'
-    model: str = None
+    model: str | None = None
     orientations: int = 1
-    orientation_ids: tuple = None
+    orientation_ids: tuple | None = None
     variants: tuple = ('light',)
     rule: StopRule = field(default_factory=StopRule)
     seed: int = 0
-    bag: str = None
-    out_dir: str = None
-    jobs: int = None
+    bag: str | None = None
+    out_dir: str | None = None
+    jobs: int | None = None
     engine: object = None
-    address: str = None
-    config_path: str = None
-    config: dict = None
+    address: str | None = None
+    config_path: str | None = None
+    config: dict | None = None
     record_stream: bool = True
 
     def validate(self):
@@ -114,6 +114,7 @@ class CampaignSpec:
     def table_dir(self):
         if self.out_dir is not None:
             return Path(self.out_dir)
+        assert self.bag is not None  # validate() wants one of the two
         return Path(self.bag).resolve().parent
 
 
@@ -156,7 +157,8 @@ def candidates_from_table(path, hand):
                     np.array([_float(row[f'pose_q{k}']) for k in 'xyzw']), 'object')
         cand = Candidate(row['candidate_id'], row.get('object_id', ''), hand.name, pose,
                          dict(hand.preshapes[index]), index)
-        cand.orientation_id = int(_float(row.get('orientation_id', 0)) or 0)
+        # the resting pose the row was closed in rides on the candidate (not one of its fields)
+        cand.orientation_id = int(_float(row.get('orientation_id', 0)) or 0)  # type: ignore[attr-defined]
         out.append((cand, {m: _float(row.get(m)) for m in METRIC_NAMES},
                     {m: _float(row.get(f'{m}_n')) for m in METRIC_NAMES}))
     return out
@@ -240,7 +242,7 @@ def feasible_orientations(spec, entries, progress=True, reasons=None):
     clearance = float(world.cfg.protocol.select_clearance)
     lift = lift_height(world.obj, world.cfg)
     pairs = [(o, cand) for o, rows in entries.items() for cand, _, _ in rows]
-    out = {cand.id: [] for _, cand in pairs}
+    out: dict[str, list] = {cand.id: [] for _, cand in pairs}
     for o, cand in engine_progress(len(pairs), 'feasibility', 'cand', progress, iterable=pairs):
         grasp = world.resting_pose(o) @ cand.pose.matrix()
         reason = feasible(world, kin, grasp, cand.preshape, clearance=clearance, lift=lift)[0]
@@ -284,7 +286,8 @@ def _candidate_entries(spec, hand, orientations):
         entries = {o: [e for e in rows if e[0].orientation_id == o]
                    for o in sorted(poses) if o in orientations}
         return entries, Counter(closure_statuses(spec.candidates_path))
-    entries, statuses = {}, Counter()
+    entries = {}
+    statuses: Counter = Counter()
     for o in orientations:
         path = generate_table(dict(spec.object_spec), spec.hand, spec.table_dir,
                               max_candidates=spec.generate, seed=spec.seed, jobs=spec.jobs,
@@ -365,7 +368,7 @@ def run_campaign(spec, progress=True):
         spec_object['variant'] = spec.variants[0]
     orientations = wanted_orientations(spec, load_object(**spec_object))
     by_pose, statuses = _candidate_entries(spec, hand, orientations)
-    unfeasible = Counter()
+    unfeasible: Counter = Counter()
     feasible = feasible_orientations(spec, by_pose, progress, unfeasible)
     by_pair = {(e[0].id, o): e for o, rows in by_pose.items() for e in rows}
     # one entry per candidate for the selection: the closure in its first feasible pose

@@ -55,7 +55,7 @@ def run_campaigns(objects, hands, out, per_object=8, orientations=2, variants=('
                 rows.extend(read_tries_csv(summary['table']))
     table = os.path.join(out, 'tries.csv')
     write_tries_csv(rows, table)
-    scores = {}
+    scores: dict[str, int] = {}
     for r in rows:
         scores[r['score']] = scores.get(r['score'], 0) + 1
     return {'objects': list(objects), 'hands': list(hands), 'tries': len(rows),

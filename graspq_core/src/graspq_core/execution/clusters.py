@@ -14,6 +14,7 @@ whose first ``give_up`` attempts are all Not valid (the candidate is not feasibl
 
 from collections import Counter
 from dataclasses import dataclass
+from typing import Any
 
 from graspq_core.constants import VALID_SCORES as VALID
 from graspq_core.errors import InputError
@@ -31,8 +32,8 @@ class StopRule:
 
     min_valid: int = 3
     max_valid: int = 5
-    stop_equal: int = None
-    max_attempts: int = None
+    stop_equal: int | None = None
+    max_attempts: int | None = None
     give_up: int = 3
 
     @classmethod
@@ -94,7 +95,7 @@ def run_cluster(run_one, rule):
     -------
     list of TryResult; a cancelled try ends the cluster
     """
-    results = []
+    results: list[Any] = []
     while not rule.done([r.record.score for r in results]):
         result = run_one(len(results))
         results.append(result)

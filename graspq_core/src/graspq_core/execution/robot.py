@@ -12,8 +12,13 @@ approach). Times are seconds of the robot's clock (simulated seconds in simulati
 """
 
 from abc import ABC, abstractmethod
+from typing import TYPE_CHECKING, Any
 
 from graspq_core.errors import GraspqError
+
+if TYPE_CHECKING:
+    from graspq_core.hands.model import HandModel
+    from graspq_core.objects.model import ObjectModel
 
 
 class RobotFault(GraspqError):
@@ -41,6 +46,20 @@ class Robot(ABC):
     """
 
     backend = 'abstract'
+
+    if TYPE_CHECKING:
+        # the attributes above, as every implementation has them: read-only properties
+        @property
+        def cfg(self) -> Any: ...
+
+        @property
+        def obj(self) -> 'ObjectModel': ...
+
+        @property
+        def hand(self) -> 'HandModel': ...
+
+        @property
+        def joint_names(self) -> tuple[str, ...]: ...
 
     # -- time ------------------------------------------------------------------------------
     @property

@@ -142,8 +142,8 @@ class SimRobot(Robot):
         states) every 1 / ``rate`` s of simulation into the returned dict (the fields of
         :class:`graspq_core.bags.TryStream`); ``rng`` draws the tracking noise."""
         world = self.world
-        stream = {'tracked_poses': [], 'true_object_poses': [], 'hand_poses': [],
-                  'joint_states': []}
+        stream: dict[str, list] = {'tracked_poses': [], 'true_object_poses': [], 'hand_poses': [],
+                                   'joint_states': []}
         noise = TrackingNoise(float(self.cfg.tracking.position_std),
                               float(self.cfg.tracking.orientation_std))
         names = self.joint_names

@@ -13,6 +13,7 @@ import csv
 import math
 import os
 from pathlib import Path
+from typing import Any
 
 from graspq_core.constants import SCORES
 from graspq_core.datasets_io import TRY_COLUMNS, read_tries_csv, try_row, write_tries_csv
@@ -62,7 +63,10 @@ class TryLog:
         self.counts = dict.fromkeys(SCORES, 0)
         self.tries = 0
         self.sim_s = 0.0
-        self._file = self._csv = self._writer = None
+        # opened by __enter__
+        self._file: Any = None
+        self._csv: Any = None
+        self._writer: Any = None
         self._clock = 0.0
 
     def __enter__(self):

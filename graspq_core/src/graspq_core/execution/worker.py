@@ -12,6 +12,7 @@ read from the driver's files and nothing is re-read per task.
 
 import time
 import zlib
+from typing import Any
 
 import numpy as np
 
@@ -32,7 +33,7 @@ MAX_WORLDS = 4
 #: per cluster and makes a cluster's tries depend only on the settings, the candidate, the
 #: orientation and the seed: the same on any worker, engine and schedule.
 FRESH_WORLD_PER_CLUSTER = True
-_STATE = {'settings': None}
+_STATE: dict[str, Any] = {'settings': None}
 
 
 def _close_world(entry):
@@ -75,7 +76,7 @@ def portable_settings(settings):
 
 
 #: what the Ray engine ships instead of init's arguments (graspq_core.engine.ray)
-init.portable = portable_settings
+init.portable = portable_settings  # type: ignore[attr-defined]
 
 
 def clear_worlds():
@@ -91,6 +92,7 @@ def _hand_key(hand):
 def cached_world(object_spec, hand, config=None, config_path=None):
     """(World, ArmKinematics) of this process for an object (load_object keyword arguments, or
     a loaded ObjectModel) and hand, built on first use and kept in the bounded cache."""
+    what: object
     if isinstance(object_spec, dict):
         what = repr(sorted(object_spec.items()))
     else:

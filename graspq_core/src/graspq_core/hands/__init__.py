@@ -5,6 +5,7 @@
 >>> hand.palm_offset, len(hand.preshapes)
 """
 
+import os
 from functools import cache
 from pathlib import Path
 
@@ -27,11 +28,11 @@ def list_hands():
 
 
 @cache
-def _load(path):
+def _load(path: str) -> HandModel:
     return read_hand(path)
 
 
-def load_hand(name):
+def load_hand(name: 'HandModel | str | os.PathLike[str]') -> HandModel:
     """Load a built-in hand by name, or a hand folder by path.
 
     Parameters

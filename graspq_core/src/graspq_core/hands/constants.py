@@ -134,11 +134,11 @@ def volume_max(hand, n_objects=12, per_object=40, seed=0, progress=False):
                 if np.isfinite(q) and q > 0:
                     values.append(q)
     bar.close()
-    values = np.array(values)
-    stats = {'closures': closures, 'with_hull': int(values.size),
-             'p50': float(np.median(values)) if values.size else float('nan'),
-             'p90': float(np.percentile(values, 90)) if values.size else float('nan'),
-             'max': float(values.max()) if values.size else float('nan')}
+    volumes = np.array(values)
+    stats = {'closures': closures, 'with_hull': int(volumes.size),
+             'p50': float(np.median(volumes)) if volumes.size else float('nan'),
+             'p90': float(np.percentile(volumes, 90)) if volumes.size else float('nan'),
+             'max': float(volumes.max()) if volumes.size else float('nan')}
     return stats['max'], stats
 
 
@@ -163,7 +163,7 @@ def write_constants(hand, values):
         pattern = re.compile(rf'^(\s+{key}:)\s*[^#\n]*', re.MULTILINE)
         if not pattern.search(text):
             raise InputError(f'{path} has no constants.{key} line to update')
-        text = pattern.sub(lambda m, value=value: f'{m.group(1)} {value:.6g}', text, count=1)
+        text = pattern.sub(rf'\g<1> {value:.6g}', text, count=1)
     path.write_text(text)
     hand.description.setdefault('constants', {}).update(values)
     return path

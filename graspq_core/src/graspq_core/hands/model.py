@@ -183,7 +183,7 @@ class HandModel:
     def link_chains(self):
         index = {name: i for i, name in enumerate(self.joint_names)}
         by_child = {j.child: j for j in self.urdf_joints}
-        chains = {self.root_link: ()}
+        chains: dict[str, tuple[int, ...]] = {self.root_link: ()}
         for joint in self.urdf_joints:
             link, chain = joint.child, []
             while link in by_child:

@@ -14,6 +14,8 @@ Two-step class probabilities: P(F) = p1, P(R) = (1 - p1) p2, P(Fu) = (1 - p1)(1 
 """
 
 import datetime
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -70,7 +72,8 @@ class GraspSuccessPredictor(BaseEstimator):
         self.seed = seed
 
     # -- fitting ---------------------------------------------------------------------------------
-    def fit(self, table, progress=None):
+    def fit(self, table: pd.DataFrame,
+            progress: Callable[[str], object] | None = None) -> 'GraspSuccessPredictor':
         """Fit the four sub-models and the single-metric baselines on a try table.
 
         Parameters
@@ -90,6 +93,8 @@ class GraspSuccessPredictor(BaseEstimator):
         if self.scoring not in SCORINGS:
             raise InputError(f"scoring must be one of {', '.join(SCORINGS)}, got {self.scoring!r}")
         names = list(self.candidates) if self.classifier == 'auto' else [self.classifier]
+        if not names:
+            raise InputError("classifier='auto' needs at least one name in candidates")
         for name in names:
             zoo.param_grid(name, self.grid)  # fail early on a bad name
         table = datasets.prepare(table)
@@ -120,7 +125,7 @@ class GraspSuccessPredictor(BaseEstimator):
             return model, info
         all_folds = splits.cv_folds(table, self.cv_split, self.n_splits, self.seed, y=y)
         folds = splits.check_folds_have_classes(all_folds, y)
-        best = None
+        best: tuple | None = None
         n_classes = len(np.unique(y))
         for name in names:
             if progress:
@@ -132,6 +137,7 @@ class GraspSuccessPredictor(BaseEstimator):
             score = search['cv_score'] if np.isfinite(search['cv_score']) else -1.0
             if best is None or score > best[0]:
                 best = (score, name, model, search)
+        assert best is not None  # fit() refuses an empty list of names
         _, name, model, search = best
         info.update(classifier=name, cv_score=search['cv_score'], cv_std=search['cv_std'],
                     params=search['params'])
@@ -159,12 +165,12 @@ class GraspSuccessPredictor(BaseEstimator):
         if not hasattr(self, 'models_'):
             raise InputError('GraspSuccessPredictor is not fitted: call fit(table) or load a model')
 
-    def table_matrix(self, table):
+    def table_matrix(self, table: pd.DataFrame) -> np.ndarray:
         """(n, d) float feature matrix of a try table, by the model's source."""
         self._check_fitted()
         return datasets.feature_matrix(table, self.features_, self.source)
 
-    def as_matrix(self, X):
+    def as_matrix(self, X: Any) -> np.ndarray:
         """Coerce grasps to the model's (n, d) float input.
 
         ``X`` may be a (n, d) or (d,) array in :attr:`features_` order; a DataFrame or one of its
@@ -222,19 +228,19 @@ class GraspSuccessPredictor(BaseEstimator):
         classes = list(model.classes_)
         return proba[:, classes.index(1)] if 1 in classes else np.zeros(len(X))
 
-    def predict_success_proba(self, X):
+    def predict_success_proba(self, X: Any) -> np.ndarray:
         """(n,) float, calibrated probability that one try of each grasp holds."""
         return self._positive('binary', self.as_matrix(X))
 
-    def predict_fragile_proba(self, X):
+    def predict_fragile_proba(self, X: Any) -> np.ndarray:
         """(n,) float, step 1: probability that the grasp is Fragile."""
         return self._positive('fragile', self.as_matrix(X))
 
-    def predict_robust_proba(self, X):
+    def predict_robust_proba(self, X: Any) -> np.ndarray:
         """(n,) float, step 2: probability of Robust given that the grasp is homogeneous."""
         return self._positive('robust', self.as_matrix(X))
 
-    def predict_proba(self, X, mode='two_step'):
+    def predict_proba(self, X: Any, mode: str = 'two_step') -> np.ndarray:
         """(n, 3) float class probabilities in ``CLASSES`` order (ROBUST, FRAGILE, FUTILE); rows
         sum to 1. ``mode='two_step'`` (thesis 5.6.4) or ``'direct'`` (the 3-class model)."""
         X = self.as_matrix(X)
@@ -251,12 +257,12 @@ class GraspSuccessPredictor(BaseEstimator):
             return out
         raise InputError(f"mode must be 'two_step' or 'direct', got {mode!r}")
 
-    def predict(self, X, mode='two_step'):
+    def predict(self, X: Any, mode: str = 'two_step') -> np.ndarray:
         """(n,) str, the most probable class of each grasp (ROBUST, FRAGILE or FUTILE)."""
         proba = self.predict_proba(X, mode)
         return np.asarray(CLASSES, dtype=object)[np.argmax(proba, axis=1)]
 
-    def predict_grasps(self, X, mode='two_step'):
+    def predict_grasps(self, X: Any, mode: str = 'two_step') -> list[dict[str, Any]]:
         """Per grasp: dict ``label``, ``probabilities`` (class -> p) and ``success_probability``."""
         X = self.as_matrix(X)
         proba = self.predict_proba(X, mode)
@@ -265,7 +271,7 @@ class GraspSuccessPredictor(BaseEstimator):
                  'probabilities': {c: float(v) for c, v in zip(CLASSES, p)},
                  'success_probability': float(s)} for p, s in zip(proba, success)]
 
-    def score_table(self, table):
+    def score_table(self, table: pd.DataFrame) -> dict[str, Any]:
         """The ``graspq score`` document on a try table (:func:`evaluation.score_predictor`)."""
         self._check_fitted()
         return evaluation.score_predictor(self, table)

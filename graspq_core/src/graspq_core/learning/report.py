@@ -10,6 +10,7 @@ import json
 import functools
 import os
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from sklearn.metrics import roc_auc_score
@@ -142,16 +143,16 @@ def _signed(table, rule, source):
 class _Report:
     """What the sections of one report share."""
 
-    table: object
-    train: object
-    test: object
+    table: Any  # DataFrames
+    train: Any
+    test: Any
     out_dir: str
     options: dict
     results: dict = field(default_factory=dict)
-    rules: dict = None
-    best: str = None
-    model: object = None
-    doc: dict = None
+    rules: dict | None = None
+    best: str | None = None
+    model: Any = None
+    doc: dict | None = None
 
     @property
     def y_test(self):

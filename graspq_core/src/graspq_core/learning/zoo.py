@@ -103,7 +103,7 @@ def make_classifier(name, seed=0):
     ])
 
 
-_GRIDS = {
+_GRIDS: dict[str, dict[str, list]] = {
     'logreg': {'clf__C': [1.0, 2.0, 0.1, 10.0], 'clf__l1_ratio': [1.0, 0.0]},
     'naive_bayes': {'clf__var_smoothing': [1e-9, 1e-6, 1e-3]},
     'knn': {'clf__n_neighbors': list(range(1, 21)), 'clf__weights': ['distance', 'uniform']},
@@ -114,7 +114,7 @@ _GRIDS = {
     'gp': {},  # kernel hyper-parameters come from the marginal likelihood
     'mlp': {'clf__alpha': [1e-2, 1e-3, 1e-1, 1.0], 'clf__hidden_layer_sizes': [(17,), (32, 16)]},
 }
-_SMALL = {
+_SMALL: dict[str, dict[str, list]] = {
     'logreg': {'clf__C': [1.0, 0.1]},
     'naive_bayes': {},
     'knn': {'clf__n_neighbors': [3, 5, 9]},

@@ -13,23 +13,33 @@ value NaN and ``error`` saying why, so batches go on and callers decide.
 """
 
 import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from graspq_core.constants import CONE_EDGES, METRIC_NAMES
 from graspq_core.errors import InputError
 from graspq_core.metrics.evaluate import MetricResult, evaluate_grasp
+from graspq_core.types import Contact, Joint
+
+if TYPE_CHECKING:
+    from graspq_core.hands.model import HandModel
+    from graspq_core.metrics.normalization import Normalizer
+    from graspq_core.objects.model import ObjectModel
 
 
-def failed_result(message, n_contacts=0):
+def failed_result(message: str, n_contacts: int = 0) -> MetricResult:
     """The all-NaN :class:`MetricResult` of a grasp that could not be evaluated."""
     n = len(METRIC_NAMES)
     return MetricResult(np.full(n, np.nan), np.full(n, np.nan), np.full(n, -1, dtype=int),
                         False, math.nan, math.nan, int(n_contacts), message)
 
 
-def evaluate_contacts(obj, hand, contacts, joints=None, friction=None, cone_edges=CONE_EDGES,
-                      normalizer=None):
+def evaluate_contacts(obj: 'ObjectModel', hand: 'HandModel', contacts: Sequence[Contact],
+                      joints: Sequence[Joint] | None = None, friction: float | None = None,
+                      cone_edges: int = CONE_EDGES,
+                      normalizer: 'Normalizer | None' = None) -> MetricResult:
     """The ten metrics of a grasp given by its contacts and joints.
 
     Parameters

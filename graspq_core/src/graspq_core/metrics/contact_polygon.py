@@ -6,6 +6,8 @@ are not vertices). A polygon whose vertices are all within ``COLLINEAR_TOL`` of 
 to its size) is degenerate: area 0 and QB3 0, the thesis's "degenerates into a line".
 """
 
+from typing import Any
+
 import numpy as np
 
 #: A vertex whose two edges have |cross| <= this * (polygon diameter)^2 is not a corner.
@@ -76,7 +78,7 @@ def convex_polygon(xy):
 def _hull_chain(pts, tol):
     """Monotone chain over points sorted by (x, y): corners counter-clockwise."""
     def chain(seq):
-        out = []
+        out: list[Any] = []
         for p in seq:
             while len(out) >= 2:
                 (ax, ay), (bx, by) = out[-2], out[-1]

@@ -6,9 +6,12 @@ into :class:`MetricResult`.
 """
 
 import math
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from graspq_core.constants import CONE_EDGES, FRICTION, METRIC_NAMES
 from graspq_core.engine import default_jobs
@@ -18,6 +21,9 @@ from graspq_core.metrics import parallel
 from graspq_core.metrics.inputs import check_grasp
 from graspq_core.metrics.kernel import RawBatch, raw_batch
 from graspq_core.metrics.normalization import GRADES, Normalizer
+
+if TYPE_CHECKING:
+    from graspq_core.types import Joint
 
 #: Batches smaller than this run in the calling process (a pool costs more than it saves).
 PARALLEL_MIN = 64
@@ -49,7 +55,7 @@ class MetricResult:
     polygon_area: float = math.nan
     hull_volume: float = math.nan
     n_contacts: int = 0
-    error: str = None
+    error: str | None = None
 
     @property
     def raw(self):
@@ -103,9 +109,12 @@ def _results(raw, normalizer):
     return results
 
 
-def evaluate_grasp(points, normals, center, distance_max, joints=None, contact_joints=None,
-                   area_max=None, volume_max=None, friction=FRICTION, cone_edges=CONE_EDGES,
-                   normalizer=None):
+def evaluate_grasp(points: ArrayLike, normals: ArrayLike, center: ArrayLike, distance_max: float,
+                   joints: 'Sequence[Joint] | None' = None,
+                   contact_joints: Sequence[Sequence[int]] | None = None,
+                   area_max: float | None = None, volume_max: float | None = None,
+                   friction: float = FRICTION, cone_edges: int = CONE_EDGES,
+                   normalizer: Normalizer | None = None) -> MetricResult:
     """The ten metrics of one grasp.
 
     Parameters
@@ -135,7 +144,7 @@ def evaluate_grasp(points, normals, center, distance_max, joints=None, contact_j
     return evaluate_input(grasp, normalizer)
 
 
-def evaluate_input(grasp, normalizer=None):
+def evaluate_input(grasp: Any, normalizer: Normalizer | None = None) -> MetricResult:
     """The ten metrics of one batch-style item (:class:`GraspInput`, JSON-form or keyword dict).
 
     Raises
@@ -151,8 +160,9 @@ def evaluate_input(grasp, normalizer=None):
 
 # --------------------------------------------------------------------------- batches
 
-def evaluate_batch(grasps, jobs=None, normalizer=None, errors='store', progress=False,
-                   chunk_size=None):
+def evaluate_batch(grasps: Iterable[Any], jobs: int | None = None,
+                   normalizer: Normalizer | None = None, errors: str = 'store',
+                   progress: bool = False, chunk_size: int | None = None) -> list[MetricResult]:
     """The ten metrics of many grasps, on all cores for large batches.
 
     Parameters

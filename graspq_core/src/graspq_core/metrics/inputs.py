@@ -53,15 +53,15 @@ class GraspInput:
     normals: np.ndarray
     center: np.ndarray
     distance_max: float
-    joint_origin: np.ndarray = None
-    joint_axis: np.ndarray = None
-    joint_revolute: np.ndarray = None
-    joint_position: np.ndarray = None
-    joint_lower: np.ndarray = None
-    joint_upper: np.ndarray = None
-    contact_joints: np.ndarray = None
-    area_max: float = None
-    volume_max: float = None
+    joint_origin: np.ndarray | None = None
+    joint_axis: np.ndarray | None = None
+    joint_revolute: np.ndarray | None = None
+    joint_position: np.ndarray | None = None
+    joint_lower: np.ndarray | None = None
+    joint_upper: np.ndarray | None = None
+    contact_joints: np.ndarray | None = None
+    area_max: float | None = None
+    volume_max: float | None = None
     friction: float = 0.4
     cone_edges: int = 8
     checked: bool = False

@@ -8,6 +8,7 @@ cost. :func:`raw_batch` is what both the calling process and the pool's workers
 
 import sys
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -114,7 +115,7 @@ def _group_metrics(grasps):
 
 def _hand_metrics(grasps, points, frames, u, s, vt, values):
     """QD1 and QD2 in place, stacked over grasps with the same number of joints."""
-    by_joints = {}
+    by_joints: dict[int, list[int]] = {}
     for b, grasp in enumerate(grasps):
         if grasp.n_joints:
             by_joints.setdefault(grasp.n_joints, []).append(b)
@@ -136,7 +137,7 @@ def _hand_metrics(grasps, points, frames, u, s, vt, values):
         values[known, 9] = inverse_condition(gj)
 
 
-_CONTROLLER = []
+_CONTROLLER: list[Any] = []
 
 
 def _single_thread_blas():
@@ -168,7 +169,7 @@ def _raw_batch_unlimited(items):
     out = RawBatch.empty(len(items))
     values, closure, area, volume, n_contacts, errors = (
         out.values, out.closure, out.area, out.volume, out.n_contacts, out.errors)
-    groups = {}
+    groups: dict[Any, list[int]] = {}
     grasps = {}
     for i, item in enumerate(items):
         try:

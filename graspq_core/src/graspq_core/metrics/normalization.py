@@ -14,6 +14,7 @@ through :meth:`Normalizer.fit`, with the same rules (:func:`limits`). The standa
 import json
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -333,7 +334,7 @@ class Normalizer:
                 for name, c in zip(METRIC_NAMES, self.grade_codes(normalized).tolist())}
 
 
-_DEFAULT = []
+_DEFAULT: list[Any] = []
 
 
 def _default():

@@ -13,6 +13,7 @@ calling process with a warning.
 
 import sys
 from concurrent.futures.process import BrokenProcessPool
+from typing import Any
 
 import numpy as np
 
@@ -22,7 +23,7 @@ from graspq_core.metrics.inputs import GraspInput, as_grasp_input
 from graspq_core.metrics.kernel import RawBatch, raw_batch
 
 #: The metrics' engines, one per worker count, kept for later batches (:func:`shutdown`).
-_ENGINES = {}
+_ENGINES: dict[Any, Any] = {}
 _FIELDS = ('points', 'normals', 'joint_origin', 'joint_axis', 'joint_revolute',
            'joint_position', 'joint_lower', 'joint_upper')
 

@@ -16,6 +16,7 @@ import os
 import sys
 import tempfile
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 import trimesh
@@ -117,7 +118,8 @@ def vhacd_parts(mesh):
             pybullet.vhacd(src, dst, log, resolution=VHACD_RESOLUTION)
         # trimesh may merge the output's groups into one geometry; the hulls are disjoint
         # vertex sets, so splitting by connectivity recovers them.
-        loaded = trimesh.load(dst, force='mesh', process=True)
+        # force='mesh' makes the result one Trimesh
+        loaded = cast(trimesh.Trimesh, trimesh.load(dst, force='mesh', process=True))
         pieces = loaded.split(only_watertight=False)
     parts = [piece.convex_hull for piece in pieces if len(piece.faces) >= 4]
     return parts or [mesh.convex_hull]

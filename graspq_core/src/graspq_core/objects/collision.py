@@ -23,6 +23,7 @@ import json
 import time
 from dataclasses import asdict, dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 import trimesh
@@ -136,7 +137,8 @@ def simplify(mesh, settings=DEFAULT_SETTINGS):
     if n <= settings.max_faces:
         return mesh, {'method': 'exact', 'faces': n, 'original_faces': n, 'deviation': 0.0,
                       'tried': []}
-    tried, best = [], None
+    tried: list[tuple[int, Any]] = []
+    best = None
 
     def attempt(target):
         candidate = decimate(mesh, target)
@@ -217,7 +219,8 @@ def collision_geometry(mesh, settings=None):
     folder.mkdir(exist_ok=True)
     stem = folder / f'{cache.mesh_key(mesh)}_{settings.key()}'
     note = stem.with_suffix('.json')
-    static, parts = f'{stem}_static.obj', f'{stem}_parts.obj'
+    static = f'{stem}_static.obj'
+    parts: str | None = f'{stem}_parts.obj'
     if note.exists():
         try:
             info = json.loads(note.read_text())

@@ -45,7 +45,7 @@ class Builtin:
     scale: float = 1.0
     masses: dict = field(default_factory=dict)
     densities: dict = field(default_factory=dict)
-    up: str = None
+    up: str | None = None
 
 
 def _catalogue():

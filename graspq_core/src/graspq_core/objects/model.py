@@ -2,6 +2,7 @@
 
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 import trimesh
@@ -138,7 +139,8 @@ class ObjectModel:
         plane z = 0 with its centre of mass above the world origin, and the probability of
         landing in that pose (quasi-static, from trimesh's ``compute_stable_poses``).
         """
-        kept, ups = [], []
+        kept: list[Any] = []
+        ups: list[Any] = []
         for matrix, probability in self._stable_poses:
             up = matrix[2, :3]
             near = [i for i, other in enumerate(ups) if np.dot(up, other) > np.cos(min_angle)]

@@ -76,7 +76,7 @@ def combined_urdf_text(hand, flange=0.045, adapter=0.015, yaw=0.0):
     arm_links = {el.get('name') for el in arm.findall('link')}
     clash = arm_links & {el.get('name') for el in hand_root.findall('link')}
     if clash:
-        raise InputError(f'hand {hand.name} reuses link names of the arm: {sorted(clash)}')
+        raise InputError(f'hand {hand.name} reuses link names of the arm: {sorted(clash, key=str)}')
     arm.set('name', f'iiwa_{hand.name}')
     known_materials = {el.get('name') for el in arm.findall('material')}
     for el in hand_root:

@@ -33,18 +33,22 @@ pybullet reports a body's pose at its centre of mass; :meth:`World.object_pose` 
 """
 
 import os
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pybullet as pb
 import pybullet_data
 
 from graspq_core.errors import InputError
-from graspq_core.simulation.config import load_config
+from graspq_core.simulation.config import Section, load_config
 from graspq_core.simulation.mount import (ARM_JOINTS, FLANGE_LINK, arm_urdf_path, combined_urdf,
                                          mount_matrix)
 from graspq_core.hands import load_hand
 from graspq_core.hands.bullet import SELF_COLLISION, HandBody, exclude_pairs
-from graspq_core.hands.model import pybullet_joint_index
+from graspq_core.hands.model import HandModel, pybullet_joint_index
+
+if TYPE_CHECKING:
+    from graspq_core.objects.model import ObjectModel
 
 TABLE_THICKNESS = 0.04
 #: m above the table top where a world without an arm keeps its hand between uses
@@ -78,8 +82,8 @@ def matrix_pose(matrix):
         q[i] = 0.25 * s
         q[j] = (r[j, i] + r[i, j]) / s
         q[k] = (r[k, i] + r[i, k]) / s
-    q = np.asarray(q)
-    return list(m[:3, 3]), list(q / np.linalg.norm(q))
+    quat = np.asarray(q)
+    return list(m[:3, 3]), list(quat / np.linalg.norm(quat))
 
 
 def gravity_in_object(world_from_object):
@@ -149,6 +153,18 @@ class World:
     steps : int, simulation steps taken since the world was made
     """
 
+    # set by create(), which builds a world without __init__
+    with_arm: bool
+    cfg: Section
+    obj: 'ObjectModel'
+    hand: HandModel
+    client: int
+    owns_client: bool
+    steps: int
+    recorder: Any
+    record_every: int
+    _resting: dict
+
     @classmethod
     def create(cls, obj, hand, config=None, client=None, arm=True):
         """Connect (or use ``client``), load the scene and return the world.
@@ -214,8 +230,8 @@ class World:
         exclude_pairs(self.mhand)
         self.hand_com = _inertial_offset(self.hand_body, c)
         mu = float(cfg.friction.hand_object)
-        arm_links = (range(-1, pb.getNumJoints(self.arm, physicsClientId=c))
-                     if self.arm is not None else ())
+        arm_links: range | tuple[int, ...] = (
+            range(-1, pb.getNumJoints(self.arm, physicsClientId=c)) if self.arm is not None else ())
         for link in self.mhand.link_names:
             # bullet multiplies spinning coefficients too: 1 here makes the object's value the
             # pair value (left at pybullet's 0, any object value would be void). Not rolling:

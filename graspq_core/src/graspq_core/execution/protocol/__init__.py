@@ -8,6 +8,9 @@ RETURN for a try that ran through) and a reason code from :data:`REASONS`. The s
 :class:`~graspq_core.execution.robot.Robot`; :func:`run_try` runs them on the simulated one.
 """
 
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from graspq_core import constants
@@ -15,24 +18,40 @@ from graspq_core.errors import InputError
 from graspq_core.execution.feasibility import feasible
 from graspq_core.execution.protocol import steps
 from graspq_core.execution.protocol.reasons import REASONS
-from graspq_core.execution.robot import RobotFault
+from graspq_core.execution.robot import Robot, RobotFault
 from graspq_core.execution.protocol.state import TryResult, TryState
 from graspq_core.execution.protocol.steps import lift_height
 from graspq_core.execution.sim_robot import SimRobot
 from graspq_core.types import ExperimentalGrasp, Pose
 
+if TYPE_CHECKING:
+    from graspq_core.candidates import Candidate
+    from graspq_core.execution.arm import ArmKinematics
+    from graspq_core.simulation.world import World
+
 __all__ = ['REASONS', 'TryResult', 'TryState', 'feasible', 'lift_height',
            'run_protocol', 'run_try']
 
+#: the callbacks of :func:`run_protocol` (see its parameters)
+OnStep = Callable[[str, int], object]
+EstimatePose = Callable[[Pose], 'Pose | None']
+AfterClose = Callable[[ExperimentalGrasp], 'bool | None']
+Verdict = Callable[[ExperimentalGrasp], 'str | None']
+
 #: Steps 1-7 in order: (name, function); a function's reason code ends the try.
-SCORED_STEPS = (('INITIAL_POSE', steps.initial_pose), ('ESTIMATE_POSE', steps.estimate_pose),
+# ESTIMATE_POSE also takes the estimator (see _run)
+SCORED_STEPS: tuple[tuple[str, Callable[..., str]], ...] = (
+                ('INITIAL_POSE', steps.initial_pose), ('ESTIMATE_POSE', steps.estimate_pose),
                 ('CHECK_FEASIBLE', steps.check_feasible), ('APPROACH', steps.approach),
                 ('CLOSE', steps.close), ('LIFT', steps.lift), ('HOLD', steps.hold))
 
 
-def run_try(world, kin, candidate, orientation_id=0, rng=None, try_index=0, ids=None,
-            on_step=None, cancel=None, record_stream=True, estimate_pose=None, after_close=None,
-            verdict=None):
+def run_try(world: 'World', kin: 'ArmKinematics', candidate: 'Candidate', orientation_id: int = 0,
+            rng: np.random.Generator | None = None, try_index: int = 0,
+            ids: dict[str, str] | None = None, on_step: OnStep | None = None,
+            cancel: Callable[[], bool] | None = None, record_stream: bool = True,
+            estimate_pose: EstimatePose | None = None, after_close: AfterClose | None = None,
+            verdict: Verdict | None = None) -> TryResult:
     """Run the ten-step protocol once in the simulated world.
 
     Parameters
@@ -50,9 +69,12 @@ def run_try(world, kin, candidate, orientation_id=0, rng=None, try_index=0, ids=
                         on_step, cancel, record_stream, estimate_pose, after_close, verdict)
 
 
-def run_protocol(robot, candidate, orientation_id=0, rng=None, try_index=0, ids=None,
-                 on_step=None, cancel=None, record_stream=True, estimate_pose=None,
-                 after_close=None, verdict=None):
+def run_protocol(robot: Robot, candidate: 'Candidate', orientation_id: int = 0,
+                 rng: np.random.Generator | None = None, try_index: int = 0,
+                 ids: dict[str, str] | None = None, on_step: OnStep | None = None,
+                 cancel: Callable[[], bool] | None = None, record_stream: bool = True,
+                 estimate_pose: EstimatePose | None = None, after_close: AfterClose | None = None,
+                 verdict: Verdict | None = None) -> TryResult:
     """Run the ten-step protocol once on a robot.
 
     Parameters

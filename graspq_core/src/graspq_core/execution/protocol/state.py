@@ -26,7 +26,7 @@ class TryResult:
     sim_time: float
     steps: list
     cancelled: bool = False
-    stream: dict = None
+    stream: dict | None = None
     fault: str = ''
 
 
@@ -56,13 +56,13 @@ class TryState:
     rng: np.random.Generator
     q_open: np.ndarray
     start_clock: float = 0.0
-    true_pose: np.ndarray = None
-    estimate: np.ndarray = None
-    grasp: np.ndarray = None
-    pregrasp: np.ndarray = None
-    q_pre: np.ndarray = None
-    q_grasp: np.ndarray = None
-    place_target: np.ndarray = None
+    true_pose: np.ndarray | None = None
+    estimate: np.ndarray | None = None
+    grasp: np.ndarray | None = None
+    pregrasp: np.ndarray | None = None
+    q_pre: np.ndarray | None = None
+    q_grasp: np.ndarray | None = None
+    place_target: np.ndarray | None = None
     lift_base_z: float = 0.0
     holding: bool = False
     decided: bool = False
