@@ -7,6 +7,7 @@ Units are SI (metres, radians, kilograms, newtons). Every pose names its frame. 
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from graspq_core.constants import GRASP_CLASSES, PROTOCOL_STEPS, SCORES  # noqa: F401 (re-exported)
 
@@ -24,10 +25,10 @@ class Pose:
     frame_id: str = 'world'
 
     @classmethod
-    def identity(cls, frame_id='world'):
+    def identity(cls, frame_id: str = 'world') -> 'Pose':
         return cls(np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]), frame_id)
 
-    def matrix(self):
+    def matrix(self) -> np.ndarray:
         """(4, 4) float homogeneous transform."""
         from scipy.spatial.transform import Rotation
         m = np.eye(4)
@@ -35,16 +36,16 @@ class Pose:
         m[:3, 3] = self.position
         return m
 
-    def compose(self, child):
+    def compose(self, child: 'Pose') -> 'Pose':
         """The pose ``child`` (given in this pose's body frame) expressed in ``self.frame_id``."""
         return Pose.from_matrix(self.matrix() @ child.matrix(), self.frame_id)
 
-    def inverse(self, frame_id):
+    def inverse(self, frame_id: str) -> 'Pose':
         """The inverse transform, named as being in ``frame_id`` (this pose's body frame)."""
         return Pose.from_matrix(np.linalg.inv(self.matrix()), frame_id)
 
     @classmethod
-    def from_matrix(cls, matrix, frame_id='world'):
+    def from_matrix(cls, matrix: ArrayLike, frame_id: str = 'world') -> 'Pose':
         from scipy.spatial.transform import Rotation
         matrix = np.asarray(matrix, dtype=float)
         return cls(matrix[:3, 3].copy(), Rotation.from_matrix(matrix[:3, :3]).as_quat(), frame_id)

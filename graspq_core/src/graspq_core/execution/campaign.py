@@ -25,6 +25,7 @@ A campaign is resumable: clusters already in ``tries.csv`` are skipped and the b
 to.
 """
 
+from typing import Any
 import json
 import math
 import time
@@ -347,7 +348,7 @@ def cluster_tasks(spec, chosen, feasible, done=()):
     return tasks
 
 
-def run_campaign(spec, progress=True):
+def run_campaign(spec: CampaignSpec, progress: bool = True) -> dict[str, Any]:
     """Execute a campaign (see the module docstring).
 
     Returns

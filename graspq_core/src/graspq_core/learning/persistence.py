@@ -11,6 +11,7 @@ Every failure to read a model (missing, corrupt, foreign, wrong schema) raises
 :class:`graspq_core.errors.InputError` with one line saying what is wrong.
 """
 
+from typing import TYPE_CHECKING, Any
 import hashlib
 import json
 import os
@@ -21,6 +22,9 @@ import numpy as np
 import sklearn
 
 from graspq_core.errors import InputError
+
+if TYPE_CHECKING:
+    from graspq_core.learning.predictor import GraspSuccessPredictor
 
 FORMAT = 'graspq-success-model'
 FORMAT_VERSION = 1
@@ -107,7 +111,8 @@ def model_card(predictor, scores=None, extra=None):
     return _clean(card)
 
 
-def save_model(predictor, path, scores=None, extra=None):
+def save_model(predictor: 'GraspSuccessPredictor', path: 'str | os.PathLike[str]',
+               scores: dict | None = None, extra: dict | None = None) -> dict[str, Any]:
     """Write a fitted predictor to the directory ``path`` (created; files replaced).
 
     Returns
@@ -181,7 +186,7 @@ def _load_models(model_path, expected_tasks):
     return models
 
 
-def load_model(path):
+def load_model(path: 'str | os.PathLike[str]') -> 'GraspSuccessPredictor':
     """Read a model directory into a fitted :class:`GraspSuccessPredictor`."""
     from graspq_core.learning.evaluation import ThresholdRule
     from graspq_core.learning.predictor import GraspSuccessPredictor, TASKS

@@ -10,6 +10,7 @@ objects at two weights, Table 5.17):
 Masses are documented per object in ``docs/objects-and-candidates.md``.
 """
 
+import os
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -20,7 +21,7 @@ import trimesh
 from graspq_core.errors import InputError, UnknownNameError
 from graspq_core.objects import primitives
 from graspq_core.objects.meshes import load_mesh, validate_mesh
-from graspq_core.objects.model import make_object
+from graspq_core.objects.model import ObjectModel, make_object
 
 VARIANTS = ('light', 'heavy')
 DEFAULT_VARIANT = 'light'
@@ -143,7 +144,9 @@ def _looks_like_path(name):
     return Path(name).suffix != '' or '/' in name or Path(name).exists()
 
 
-def load_object(name, variant=None, mass=None, density=None, scale=1.0):
+def load_object(name: 'str | os.PathLike[str]', variant: str | None = None,
+                mass: float | None = None, density: float | None = None,
+                scale: float = 1.0) -> 'ObjectModel':
     """Load a built-in object by id, or a user mesh file, with its physical properties.
 
     Parameters
