@@ -43,25 +43,24 @@ class Headway:
 
     def __init__(self, window):
         self.window = int(window)
-        self._history = deque(maxlen=self.window + 1)
-        self._advance = None
-        self._steady = None
+        self._history: deque[np.ndarray] = deque(maxlen=self.window + 1)
+        self._advance: np.ndarray | None = None
+        self._steady: np.ndarray | None = None
 
     def __call__(self, q, advance):
         """q : (n_joints,) float, measured positions; advance : (n_joints,) float, each joint's
         target advance per step (rad or m). Returns (n_joints,) bool."""
         q, advance = np.asarray(q, float), np.asarray(advance, float)
-        if self._advance is None:
-            self._advance, self._steady = np.zeros_like(advance), np.zeros(len(q), dtype=int)
-        same = np.isclose(advance, self._advance)
-        self._steady = np.where(same, self._steady + 1, 0)
+        before_advance = np.zeros_like(advance) if self._advance is None else self._advance
+        steady = np.zeros(len(q), dtype=int) if self._steady is None else self._steady
+        self._steady = steady = np.where(np.isclose(advance, before_advance), steady + 1, 0)
         self._advance = advance
         self._history.append(q)
         past = np.array(self._history)
-        span = np.minimum(self._steady, len(past) - 1)
+        span = np.minimum(steady, len(past) - 1)
         before = past[len(past) - 1 - span, np.arange(len(q))]
         headway = (q - before) > 0.5 * advance * span
-        return (self._steady < self.window) | headway
+        return (steady < self.window) | headway
 
 
 def close_hand(hb, q0, settings, trace=None):
