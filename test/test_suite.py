@@ -245,11 +245,13 @@ def test_replay_into_the_evaluator_matches_recorded_metrics(suite, tmp_path):
         e = by_id[t.try_id]
         for name in ('qa1', 'qa2', 'qa3', 'qb1', 'qc1', 'qd1', 'qd2'):
             a, b = getattr(t.metrics, name), getattr(e.metrics, name)
-            # the replayed joints come from forward kinematics of the recorded hand pose; QD2, an
-            # inverse condition number, turns their last digits into a 1e-5 relative change
-            rel = 1e-4 if name == 'qd2' else 1e-6
+            # the replayed joints come from forward kinematics of the recorded hand pose. QD2 is
+            # sigma_min / sigma_max of a matrix of them: a perturbation eps of its entries moves
+            # it by about eps absolutely, which is a large relative change when QD2 is small
+            # (seen: 1.3e-4 relative on a loaded machine); bound it absolutely
+            rel, tol = (1e-4, 1e-5) if name == 'qd2' else (1e-6, 1e-9)
             assert (math.isnan(a) and math.isnan(b)) or math.isclose(a, b, rel_tol=rel,
-                                                                     abs_tol=1e-9), name
+                                                                     abs_tol=tol), (name, a, b)
         assert t.metrics.force_closure == e.metrics.force_closure
 
 
