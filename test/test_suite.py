@@ -246,7 +246,7 @@ def test_replay_into_the_evaluator_matches_recorded_metrics(suite, tmp_path):
         for name in ('qa1', 'qa2', 'qa3', 'qb1', 'qc1', 'qd1', 'qd2'):
             a, b = getattr(t.metrics, name), getattr(e.metrics, name)
             # the replayed joints come from forward kinematics of the recorded hand pose. QD2 is
-            # sigma_min / sigma_max of a matrix of them: a perturbation eps of its entries moves
+            # sigma_min / sigma_max of G_J, built from them: a perturbation eps of its entries moves
             # it by about eps absolutely, which is a large relative change when QD2 is small
             # (seen: 1.3e-4 relative on a loaded machine); bound it absolutely
             rel, tol = (1e-4, 1e-5) if name == 'qd2' else (1e-6, 1e-9)
