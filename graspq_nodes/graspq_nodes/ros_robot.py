@@ -71,8 +71,10 @@ COMMAND_LATENCY_PERIODS = 2
 #: s of joint states over which a closing joint that lags its target must have advanced by
 #: less than half its target's advance to count as blocked. On a loaded machine the round trip
 #: grew past the latency margin and the Barrett's proximal joints were judged blocked at
-#: 0.02 rad, in free space (the try then ended no_contact_on_close)
-HEADWAY_WINDOW = 0.1
+#: 0.02 rad, in free space (the try then ended no_contact_on_close); with a 0.1 s window, at
+#: load 8-10 on 2 cores, once at 0.58 rad, all three at once: sim_driver's command callback
+#: stalls as long as its control loop is late (0.25 s and more, its warnings say)
+HEADWAY_WINDOW = 0.3
 
 
 @dataclass
