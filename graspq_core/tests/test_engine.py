@@ -135,6 +135,9 @@ def test_ray_worker_killed_mid_task_is_replaced_and_its_tasks_run_once(ray_insta
     tasks = [(i, 0.4) for i in range(8)]
     seen = []
     with make_engine('ray', 2, initializer=engine_tasks.init, initargs=(1,)) as engine:
+        # both actors up before the first task: on a loaded machine the second one started after
+        # the first result, and there was no other worker to kill
+        engine.start(wait=True)
         for index, result in engine.as_completed(engine_tasks.work, tasks):
             seen.append(index)
             if len(seen) == 1:
