@@ -23,6 +23,7 @@ from graspq_core.caching import BoundedCache
 from graspq_core.closure.contacts import in_collision, read_contacts, signed_distance
 from graspq_core.closure.drive import close_hand, keep_squeezing
 from graspq_core.closure.projection import on_original_surface
+from graspq_core.closure.regions import add_regions, link_frames, link_surfaces, part_planes
 from graspq_core.closure.settings import ClosureResult, ClosureSettings
 from graspq_core.errors import InputError
 from graspq_core.hands import load_hand
@@ -83,9 +84,15 @@ def read_grasp(world, world_from_object, settings):
     contacts = read_contacts(world.client, world.hand_body, world.object_body,
                              world.mhand.link_names, world.hand.link_chains, settings.contact_tol,
                              settings.merge_radius, world_from_object)
+    inverse = np.linalg.inv(world_from_object)
+    if settings.contact_regions and contacts:
+        frames = link_frames(world.client, world.hand_body, world.mhand.link_names)
+        contacts = add_regions(contacts, {link: inverse @ m for link, m in frames.items()},
+                               link_surfaces(world.hand.urdf_path),
+                               part_planes(world.object_shape_path), settings.region_tol,
+                               settings.merge_radius)
     contacts = on_original_surface(world.obj, contacts, settings.contact_tol, parts=True)
     joints, _ = world.hand.joint_data(world.hand_body, world.client, world.mhand.index)
-    inverse = np.linalg.inv(world_from_object)
     return contacts, object_frame_joints(joints, inverse), world.mhand.positions()
 
 

@@ -27,6 +27,10 @@ class ClosureSettings:
         the object, then backs off by the candidate's standoff; 'pose': the pose is used as given
     retreat : float, m, how far behind the candidate pose the 'contact' approach starts
     speed_scale : float, closing speed as a multiple of the hand's ``closing.speed``
+    contact_regions : bool, read every touching link's whole contact region, not only Bullet's
+        manifold points (:mod:`graspq_core.closure.regions`)
+    region_tol : float, m, a link's surface points at most this farther out than its deepest
+        point belong to its contact region
 
     :meth:`from_config` reads them from the simulation settings (``closure`` section, ``physics``,
     ``protocol.close_max_time`` and ``protocol.contact_distance``): the values every closing uses.
@@ -42,6 +46,8 @@ class ClosureSettings:
     approach: str = 'contact'
     retreat: float = 0.25
     speed_scale: float = 1.0
+    contact_regions: bool = True
+    region_tol: float = 2e-4
 
     @classmethod
     def from_config(cls, cfg):
@@ -54,7 +60,9 @@ class ClosureSettings:
                    penetration_tol=float(c.penetration_tol),
                    contact_tol=float(cfg.protocol.contact_distance),
                    merge_radius=float(c.merge_radius), approach=str(c.approach),
-                   retreat=float(c.retreat), speed_scale=float(c.speed_scale))
+                   retreat=float(c.retreat), speed_scale=float(c.speed_scale),
+                   contact_regions=bool(c.get('contact_regions', True)),
+                   region_tol=float(c.get('region_tol', 2e-4)))
 
 
 @dataclass

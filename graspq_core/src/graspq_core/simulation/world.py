@@ -309,6 +309,8 @@ class World:
         path = getattr(obj, 'convex_parts_path', None)
         if not path or not os.path.isfile(str(path)):
             path = obj.collision_path  # pybullet uses the convex hull of a free body's mesh
+        #: str, the OBJ file of the object's collision shape (convex parts) as loaded
+        self.object_shape_path = str(path)
         shape = pb.createCollisionShape(pb.GEOM_MESH, fileName=str(path), physicsClientId=c)
         if shape < 0:
             raise InputError(f'pybullet cannot load the object mesh {path}')
