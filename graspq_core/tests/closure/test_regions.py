@@ -107,8 +107,8 @@ def test_a_pad_touching_by_its_edge_reads_a_line(slab_planes):
 def test_regions_only_add_contacts_to_a_closure(can):
     hand = load_hand('barrett')
     cand, o = side(can, hand, standoff=0.0)
-    plain = close_candidate(can, hand, cand, o, config={'closure': {'contact_regions': False}})
-    full = close_candidate(can, hand, cand, o)
+    plain = close_candidate(can, hand, cand, o)                  # the default: Bullet's points
+    full = close_candidate(can, hand, cand, o, config={'closure': {'contact_regions': True}})
     assert plain.status == full.status == 'ok'
     before = {(c.link, tuple(np.round(c.point, 9))) for c in plain.grasp.contacts}
     after = {(c.link, tuple(np.round(c.point, 9))) for c in full.grasp.contacts}

@@ -46,7 +46,7 @@ class ClosureSettings:
     approach: str = 'contact'
     retreat: float = 0.25
     speed_scale: float = 1.0
-    contact_regions: bool = True
+    contact_regions: bool = False
     region_tol: float = 2e-4
 
     @classmethod
@@ -61,7 +61,7 @@ class ClosureSettings:
                    contact_tol=float(cfg.protocol.contact_distance),
                    merge_radius=float(c.merge_radius), approach=str(c.approach),
                    retreat=float(c.retreat), speed_scale=float(c.speed_scale),
-                   contact_regions=bool(c.get('contact_regions', True)),
+                   contact_regions=bool(c.get('contact_regions', False)),
                    region_tol=float(c.get('region_tol', 2e-4)))
 
 

@@ -16,7 +16,7 @@ closure:                           # the one closing model: the static closure a
   retreat: 0.25                    # m behind the candidate pose where the contact approach starts
   penetration_tol: 0.0005          # m: a start pose deeper than this into the object or the table is in collision
   merge_radius: 0.003              # m: a link's contact points closer than this merge; 3 mm keeps a finger's line contact (1 cm made it one point)
-  contact_regions: true            # read each touching link's whole contact patch, not Bullet's one manifold point (closure/regions.py; GraspIt: every point within its threshold, duplicates within 3 mm dropped)
+  contact_regions: false           # true: also read each touching link's whole contact patch, not only Bullet's one manifold point (closure/regions.py, docs/force-closure.md); off: its extra force closures held less often (SDH canonical test 11/14)
   region_tol: 0.0002               # m: link surface points at most this farther out than its deepest point form its region (GraspIt's contact threshold, 0.2 mm)
   settle_steps: 12                 # steps simulated after every motor stalled
   speed_scale: 1.0                 # closing speed x the hand's closing.speed (the datasheet speed)
