@@ -127,14 +127,14 @@ def link_surfaces(urdf_path, spacing=SPACING):
                 geom = col.find('geometry')
                 if geom is None:
                     continue
-                if geom.find('box') is not None:
-                    p = box_points([float(v) for v in geom.find('box').get('size').split()],
-                                   spacing)
-                elif geom.find('cylinder') is not None:
-                    c = geom.find('cylinder')
-                    p = cylinder_points(float(c.get('radius')), float(c.get('length')), spacing)
-                elif geom.find('sphere') is not None:
-                    p = sphere_points(float(geom.find('sphere').get('radius')), spacing)
+                box, cyl, sphere = geom.find('box'), geom.find('cylinder'), geom.find('sphere')
+                if box is not None:
+                    p = box_points([float(v) for v in box.get('size', '0 0 0').split()], spacing)
+                elif cyl is not None:
+                    p = cylinder_points(float(cyl.get('radius', 0.0)),
+                                        float(cyl.get('length', 0.0)), spacing)
+                elif sphere is not None:
+                    p = sphere_points(float(sphere.get('radius', 0.0)), spacing)
                 else:
                     continue
                 parts.append(p @ _rpy(rpy).T + xyz)
@@ -170,11 +170,13 @@ def part_planes(path):
     shape) as half-spaces: list of (4, m) float arrays [a | b] with a . x + b <= 0 inside."""
     def build():
         from scipy.spatial import ConvexHull
-        groups, vertices, used = [], [], None
+        groups: list[set[int]] = []
+        rows: list[list[float]] = []
+        used: set[int] | None = None
         with open(str(path)) as f:
             for line in f:
                 if line.startswith('v '):
-                    vertices.append([float(v) for v in line.split()[1:4]])
+                    rows.append([float(v) for v in line.split()[1:4]])
                 elif line.startswith('o ') or line.startswith('g '):
                     used = set()
                     groups.append(used)
@@ -183,7 +185,7 @@ def part_planes(path):
                         used = set()
                         groups.append(used)
                     used.update(int(t.split('/')[0]) - 1 for t in line.split()[1:])
-        vertices = np.asarray(vertices, float)
+        vertices = np.asarray(rows, float)
         out = []
         for g in groups:
             if len(g) >= 4:
@@ -236,7 +238,7 @@ def add_regions(contacts, object_from_link, surfaces, planes, tol, merge_radius,
     """
     if not contacts or not planes:
         return contacts
-    by_link = {}
+    by_link: dict = {}
     for c in contacts:
         by_link.setdefault(c.link, []).append(c)
     out = []
