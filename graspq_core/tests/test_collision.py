@@ -66,7 +66,8 @@ def test_closure_contacts_are_projected_onto_the_original_mesh():
     obj = make_object(mesh, mass=3.0, id='sphere5k')
     obj.collision_settings = SMALL
     hand = load_hand('barrett')
-    candidate = top_down_candidate(closure_world(obj, hand), 0, standoff=0.01)
+    with closure_world(obj, hand) as world:
+        candidate = top_down_candidate(world, 0, standoff=0.01)
     candidate.approach = {'standoff': 0.01}
     r = close_candidate(obj, hand, candidate, 0)
     assert r.status == 'ok' and len(r.grasp.contacts) >= 3

@@ -67,9 +67,10 @@ class MetricEvaluator(GuardedNode):
         """Closure results of candidates in resting pose ``orientation_id``, BLOCK at a time,
         checking ``work`` between blocks.
 
-        Each thread closes in armless worlds of its own (graspq_core.closure.closure_world), and
-        every closing starts from the world's saved resting state: the answer does not depend on
-        which thread serves the request or on what was closed before.
+        A closing has an armless world to itself while it runs (lent by
+        graspq_core.closure.closure_world from the process's pool), and every closing starts from
+        the world's saved resting state: the answer does not depend on which thread or world
+        serves the request or on what was closed before.
         """
         results = []
         for start in range(0, len(candidates), BLOCK):

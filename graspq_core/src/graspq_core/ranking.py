@@ -1,8 +1,9 @@
 """The "rank grasps for object" pipeline: generate -> close -> metrics -> predict -> rank.
 
 This is what the ROS nodes call (each node one stage, the ranker all of them) and what the
-in-process benchmark measures. Objects and hands are loaded once and cached; each thread closes
-hands in its own pybullet client, so concurrent requests do not share simulation state.
+in-process benchmark measures. Objects and hands are loaded once and cached; a closing has a
+pybullet world to itself while it runs (lent by graspq_core.closure.closure_world), so concurrent
+requests do not share simulation state.
 """
 
 import math
@@ -142,13 +143,9 @@ class GraspPipeline:
         ``object_pose.frame_id``; each hand link's bounding box must stay ``clearance`` above it.
         """
         from graspq_core.closure import closure_world
-        # the closure world's own hand: every closing restores the world's saved state first
-        closure = closure_world(obj, hand)
-        body, client = closure.mhand, closure.client
         world = object_pose.matrix()
         vertices = np.asarray(obj.mesh.vertices, float)
         support = float((vertices @ world[:3, :3].T + world[:3, 3])[:, 2].min()) + clearance
-        links = range(-1, pb.getNumJoints(body.body, physicsClientId=client))
         # every candidate's world pose at once (Pose.compose, batched: scipy per pose dominated)
         from scipy.spatial.transform import Rotation
         rotations = Rotation.from_quat([c.pose.quaternion for c in candidates]).as_matrix() \
@@ -158,12 +155,16 @@ class GraspPipeline:
         quaternions = Rotation.from_matrix(world[:3, :3] @ rotations).as_quat() \
             if candidates else np.zeros((0, 4))
         keep = []
-        for c, position, quaternion in zip(candidates, positions, quaternions):
-            body.place(position, quaternion)
-            body.reset(body.configuration(c.preshape))
-            lowest = min(pb.getAABB(body.body, link, physicsClientId=client)[0][2]
-                         for link in links)
-            keep.append(lowest >= support)
+        # a closure world's own hand: every closing restores the world's saved state first
+        with closure_world(obj, hand) as closure:
+            body, client = closure.mhand, closure.client
+            links = range(-1, pb.getNumJoints(body.body, physicsClientId=client))
+            for c, position, quaternion in zip(candidates, positions, quaternions):
+                body.place(position, quaternion)
+                body.reset(body.configuration(c.preshape))
+                lowest = min(pb.getAABB(body.body, link, physicsClientId=client)[0][2]
+                             for link in links)
+                keep.append(lowest >= support)
         return keep  # the closure world restores its resting state before the next closing
 
     def params_for(self, object_id, max_candidates=0, orientation_id=None):

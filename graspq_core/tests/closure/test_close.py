@@ -29,19 +29,19 @@ def cube():
 
 
 def top(obj, hand, standoff=0.01, roll=0.0, preshape_index=0):
-    world = closure_world(obj, hand)
     o = upright_orientation(obj)
-    cand = top_down_candidate(world, o, standoff=standoff, roll=roll,
-                              preshape_index=preshape_index, candidate_id='top')
+    with closure_world(obj, hand) as world:
+        cand = top_down_candidate(world, o, standoff=standoff, roll=roll,
+                                  preshape_index=preshape_index, candidate_id='top')
     cand.approach = {'standoff': standoff}
     return cand, o
 
 
 def side(obj, hand, height=0.5, standoff=0.01, roll=0.0):
     """Approaching the object's axis horizontally along world -x, at ``height`` of its height."""
-    world = closure_world(obj, hand)
     o = upright_orientation(obj)
-    rest = world.resting_pose(o)
+    with closure_world(obj, hand) as world:
+        rest = world.resting_pose(o)
     lo, hi = obj.bounds
     centre = rest[:3, :3] @ np.r_[obj.center[:2], lo[2] + height * (hi[2] - lo[2])] + rest[:3, 3]
     rotation = Rotation.from_euler('y', -90, degrees=True) * Rotation.from_euler('z', roll)
@@ -181,8 +181,9 @@ def test_fingers_that_reach_the_table_stall_on_it():
     lemon = load_object('lemon')
     hand = load_hand('barrett')
     cand, o = top(lemon, hand, standoff=0.01)
-    r = close_candidate(lemon, hand, cand, o)
-    world = closure_world(lemon, hand)
-    touching = pb.getContactPoints(world.hand_body, world.table, physicsClientId=world.client)
+    with closure_world(lemon, hand) as world:
+        r = close_candidate(lemon, hand, cand, o, world=world)
+        touching = pb.getContactPoints(world.hand_body, world.table,
+                                       physicsClientId=world.client)
     assert touching and min(c[8] for c in touching) > -0.005   # on the table, not through it
     assert r.status in ('ok', 'no_contact')

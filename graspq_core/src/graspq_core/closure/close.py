@@ -14,12 +14,11 @@ Conventions and the choices behind them: docs/hands.md, "Closure".
 """
 
 import os
-import threading
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from graspq_core.caching import BoundedCache
+from graspq_core.caching import SharedPool
 from graspq_core.closure.contacts import in_collision, read_contacts, signed_distance
 from graspq_core.closure.drive import close_hand, keep_squeezing
 from graspq_core.closure.projection import on_original_surface
@@ -31,19 +30,53 @@ from graspq_core.metrics.adapters import evaluate_contacts
 from graspq_core.types import Grasp, Joint, Pose
 
 if TYPE_CHECKING:
+    from contextlib import AbstractContextManager
+
     from graspq_core.candidates import Candidate
     from graspq_core.hands.model import HandModel
     from graspq_core.objects.model import ObjectModel
     from graspq_core.simulation.world import World
 
-#: Armless worlds a thread keeps (one pybullet client each), least recently used closed first.
-MAX_WORLDS = 8
-_LOCAL = threading.local()
+#: Idle armless worlds kept for the next closing, in all threads together (least recently used
+#: closed first). Each is a pybullet client of 20-30 MiB (about 19 MiB of it the client's own
+#: buffers). Worlds in use are not counted: one more per thread closing at that moment.
+MAX_IDLE_WORLDS = 8
 
 
-def closure_world(obj: 'ObjectModel', hand: 'HandModel', config: Any = None) -> 'World':
-    """This thread's world without an arm for closing ``hand`` on ``obj`` (built once; threads
-    never share a pybullet client).
+def _close_world(world):
+    world.close()
+
+
+def _connected(world):
+    import pybullet as pb
+    return pb.isConnected(world.client)
+
+
+def _new_pool():
+    return SharedPool(MAX_IDLE_WORLDS, on_evict=_close_world, alive=_connected)
+
+
+#: The process's armless worlds (:func:`closure_world`).
+WORLDS = _new_pool()
+
+
+def _forget_parent_worlds():
+    # a forked child inherits the parent's table (and maybe a held lock), not its clients
+    global WORLDS
+    WORLDS = _new_pool()
+
+
+os.register_at_fork(after_in_child=_forget_parent_worlds)
+
+
+def closure_world(obj: 'ObjectModel', hand: 'HandModel', config: Any = None) -> 'AbstractContextManager[World]':
+    """A context manager giving a world without an arm for closing ``hand`` on ``obj``, for the
+    calling thread alone until the block ends (threads never share a pybullet client at once).
+
+    Worlds are kept in :data:`WORLDS` between uses and lent to whichever thread asks next: a
+    key (object, hand, config) has as many worlds as were in use at once, not one per thread
+    that ever met it. Every closing restores the world's saved resting state first, so which
+    world serves it does not change its result.
 
     Parameters
     ----------
@@ -52,14 +85,9 @@ def closure_world(obj: 'ObjectModel', hand: 'HandModel', config: Any = None) -> 
     """
     from graspq_core.simulation.world import World
     hand = load_hand(hand)
-    worlds = getattr(_LOCAL, 'worlds', None)
-    if worlds is None or getattr(_LOCAL, 'pid', None) != os.getpid():
-        # a forked child inherits the table of its parent, not its pybullet clients
-        worlds = _LOCAL.worlds = BoundedCache(MAX_WORLDS, on_evict=lambda world: world.close())
-        _LOCAL.pid = os.getpid()
     key = (getattr(obj, 'id', ''), getattr(obj, 'variant', ''), float(obj.mass),
            str(obj.collision_path), str(hand.urdf_path), repr(config))
-    return worlds.get(key, lambda: World.create(obj, hand, config, arm=False))
+    return WORLDS.borrow(key, lambda: World.create(obj, hand, config, arm=False))
 
 
 def close_world_hand(world, q_open, settings):
@@ -175,8 +203,8 @@ def close_candidate(obj: 'ObjectModel', hand: 'HandModel | str', candidate: 'Can
     candidate : candidates.Candidate (``pose``: the hand base in the object frame; ``preshape``,
         joint name -> value, mimic joints follow their leaders; ``approach['standoff']``)
     orientation_id : int, the stable pose the object rests in (most probable first)
-    world : World or None, an armless world of this object and hand (default
-        :func:`closure_world` of ``config``)
+    world : World or None, an armless world of this object and hand (default: one lent by
+        :func:`closure_world` of ``config`` for this closing)
     config : simulation config or overrides, used when ``world`` is None
     metrics : bool, compute the metrics
 
@@ -188,7 +216,9 @@ def close_candidate(obj: 'ObjectModel', hand: 'HandModel | str', candidate: 'Can
     object moved while closing), 'orientation_id' and, when in collision, 'with'
     """
     hand = load_hand(hand)
-    world = world or closure_world(obj, hand, config)
+    if world is None:
+        with closure_world(obj, hand, config) as world:
+            return close_candidate(obj, hand, candidate, orientation_id, world, config, metrics)
     settings = ClosureSettings.from_config(world.cfg)
     pose = candidate.pose
     if getattr(pose, 'frame_id', 'object') not in ('object', 'world'):
