@@ -86,14 +86,13 @@ def test_ranked_grasps_pass_the_executors_checks_at_the_pose_ranked_for(suite):
     from graspq_core.types import Pose
     from graspq_nodes.conversions import candidate_from_msg, pose_to_msg
     pipeline = GraspPipeline(tables=False)
-    checker = pipeline.reachability(OBJECT, HAND)
-    rest = Pose.from_matrix(checker.world.resting_pose(0), 'world')
-    r = rank(suite['node'], max_grasps=5, object_pose=pose_to_msg(rest))
-    assert r.success and r.grasps, r.message
-    for g in r.grasps:   # what the executor's step 3 would find, without noise
-        reach = checker.check(candidate_from_msg(g.evaluation.candidate), rest.matrix())
-        assert reach.reason == 'ok', (g.rank, reach.reason)
-    checker.close()
+    with pipeline.reachability(OBJECT, HAND) as checker:
+        rest = Pose.from_matrix(checker.world.resting_pose(0), 'world')
+        r = rank(suite['node'], max_grasps=5, object_pose=pose_to_msg(rest))
+        assert r.success and r.grasps, r.message
+        for g in r.grasps:   # what the executor's step 3 would find, without noise
+            reach = checker.check(candidate_from_msg(g.evaluation.candidate), rest.matrix())
+            assert reach.reason == 'ok', (g.rank, reach.reason)
 
 
 def test_the_evaluator_closes_in_the_resting_pose_nearest_the_given_object_pose(suite):

@@ -80,9 +80,10 @@ def _cases(args, predictor, rng, compare=()):
     for object_id in args.object_list:
         mass = load_object(object_id, variant=args.variant).mass
         for hand in args.hand_list:
-            checker = pipeline.reachability(object_id, hand)
-            for o in range(args.orientations):
-                pose = Pose.from_matrix(checker.world.resting_pose(o), 'world')
+            with pipeline.reachability(object_id, hand) as checker:
+                poses = [Pose.from_matrix(checker.world.resting_pose(o), 'world')
+                         for o in range(args.orientations)]
+            for o, pose in enumerate(poses):
                 start = time.perf_counter()
                 ranking = pipeline.rank_detailed(object_id, hand, predictor, 1 << 30, 0.0,
                                                  args.candidates, args.seed, pose, mass)

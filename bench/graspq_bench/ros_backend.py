@@ -48,8 +48,8 @@ def _ranked(args):
     from graspq_core.ranking import GraspPipeline
     from graspq_core.types import Pose
     pipeline = GraspPipeline(tables=False)
-    checker = pipeline.reachability(args.object, args.hand)
-    pose = Pose.from_matrix(checker.world.resting_pose(0), 'world')
+    with pipeline.reachability(args.object, args.hand) as checker:
+        pose = Pose.from_matrix(checker.world.resting_pose(0), 'world')
     mass = load_object(args.object, variant='light').mass
     ranking = pipeline.rank_detailed(args.object, args.hand, load_default_predictor(), 1 << 30,
                                      0.0, args.candidates, args.seed, pose, mass)

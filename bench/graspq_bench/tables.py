@@ -76,8 +76,8 @@ def run(args):
         os.environ['GRASPQ_CACHE'] = tmp
         try:
             predictor = load_default_predictor()
-            checker = GraspPipeline().reachability(args.object, args.hand)
-            pose = Pose.from_matrix(checker.world.resting_pose(0), 'world')
+            with GraspPipeline().reachability(args.object, args.hand) as checker:
+                pose = Pose.from_matrix(checker.world.resting_pose(0), 'world')
             for k, n in enumerate(counts):
                 rows.append(measure(args.object, args.hand, n, args.repeat, predictor, pose,
                                     seed=10 * k))

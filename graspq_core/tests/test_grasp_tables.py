@@ -75,8 +75,8 @@ def test_table_round_trips_through_its_file():
 
 def test_ranking_from_a_stored_table_equals_the_cold_call(predictor, monkeypatch):
     pipeline = GraspPipeline(jobs=1)
-    checker = pipeline.reachability('box', 'barrett')
-    pose = Pose.from_matrix(checker.world.resting_pose(0), 'world')
+    with pipeline.reachability('box', 'barrett') as checker:
+        pose = Pose.from_matrix(checker.world.resting_pose(0), 'world')
     cold = pipeline.rank_detailed('box', 'barrett', predictor, 5, max_candidates=20, seed=3,
                                   object_pose=pose)
     grasp_tables.forget_tables()                        # the next call reads the file

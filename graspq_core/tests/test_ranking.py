@@ -74,8 +74,8 @@ def test_unknown_names_are_input_errors(pipeline):
 
 def test_reachable_only_keeps_grasps_the_executor_can_start(pipeline, predictor):
     from graspq_core.execution.feasibility import feasible
-    checker = pipeline.reachability('bottle', 'barrett')
-    pose = Pose.from_matrix(checker.world.resting_pose(0), 'world')
+    with pipeline.reachability('bottle', 'barrett') as checker:
+        pose = Pose.from_matrix(checker.world.resting_pose(0), 'world')
     full = pipeline.rank_detailed('bottle', 'barrett', predictor, 100, max_candidates=80, seed=4,
                                   object_pose=pose)
     loose = pipeline.rank_detailed('bottle', 'barrett', predictor, 100, max_candidates=80, seed=4,
@@ -87,8 +87,9 @@ def test_reachable_only_keeps_grasps_the_executor_can_start(pipeline, predictor)
     for g in full.ranked:
         # the joints it carries reach the grasp, and step 3's check agrees at this pose
         assert g.reach.reason == 'ok' and g.reach.q_grasp.shape == (7,)
-        assert feasible(checker.world, checker.kin, g.reach.grasp, g.candidate.preshape,
-                        lift=checker.lift)[0] == 'ok'
+        with pipeline.reachability('bottle', 'barrett') as checker:
+            assert feasible(checker.world, checker.kin, g.reach.grasp, g.candidate.preshape,
+                            lift=checker.lift)[0] == 'ok'
         # what is checked and executed is the pose the closure closed from (the approach stops
         # at the first touch of any link, often centimetres before the generator's pose)
         assert np.allclose(g.candidate.pose.matrix(), g.closure.grasp.hand_pose.matrix())

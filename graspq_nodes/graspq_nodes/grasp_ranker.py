@@ -278,20 +278,21 @@ class GraspRanker(GuardedNode):
         pairs, n_cand, n_eval = rank(request, object_pose, n_candidates, seed, work, context_of)
         stamp = self.get_clock().now().to_msg()
         kept, poses, dropped = [], [], Counter()
-        checker = None
+        keys = None
         if self._reachable_only and pairs:
-            checker = self.pipeline.reachability(self.stage.object(request.object_id)[0],
-                                                 self.stage.hand(request.hand)[0])
+            keys = self.stage.object(request.object_id)[0], self.stage.hand(request.hand)[0]
         for evaluation, prediction in pairs:
             if len(kept) >= request.max_grasps:
                 break
             if prediction.success_probability < request.min_success_probability:
                 dropped['below_min_success'] += 1
                 continue
-            if checker is not None:   # the arm's checks cost more: only until enough are kept
+            if keys is not None:   # the arm's checks cost more: only until enough are kept
                 work.check()
-                reach = checker.check(cv.candidate_from_msg(evaluation.candidate),
-                                      object_pose.matrix())
+                # lent for one check: the 24 threads share the pipeline's few checkers
+                with self.pipeline.reachability(*keys) as checker:
+                    reach = checker.check(cv.candidate_from_msg(evaluation.candidate),
+                                          object_pose.matrix())
                 if reach.reason != 'ok':
                     dropped[reach.reason] += 1
                     continue

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pybullet as pb
 
+from graspq_core.caching import SharedPool
 from graspq_core.errors import InputError
 from graspq_core.metrics.adapters import evaluate_contacts
 from graspq_core.types import Pose
@@ -25,6 +26,9 @@ if TYPE_CHECKING:
     from graspq_core.candidates import Candidate
     from graspq_core.closure import ClosureResult
     from graspq_core.learning.predictor import GraspSuccessPredictor
+
+#: Idle reachability checkers a pipeline keeps (:meth:`GraspPipeline.reachability`).
+MAX_IDLE_CHECKERS = 4
 
 
 @dataclass
@@ -50,7 +54,7 @@ def _count(value, name, limit):
 
 
 class GraspPipeline:
-    """Cached objects, hands and per-thread pybullet clients for the pipeline's stages."""
+    """Cached objects and hands, and pooled pybullet clients, for the pipeline's stages."""
 
     def __init__(self, candidate_params=None, tables=True, jobs=None):
         self.candidate_params = candidate_params
@@ -61,7 +65,7 @@ class GraspPipeline:
         self._objects = {}
         self._hands = {}
         self._lock = threading.Lock()
-        self._local = threading.local()
+        self._checkers = SharedPool(MAX_IDLE_CHECKERS, on_evict=lambda c: c.close())
 
     # --- cached inputs --------------------------------------------------------------------------
     def object(self, object_id, variant=None):
@@ -257,16 +261,20 @@ class GraspPipeline:
         return nearest_stable_pose(self.object(object_id), object_pose.matrix())[0]
 
     def reachability(self, object_id, hand, variant=None):
-        """This thread's :class:`~graspq_core.execution.reachability.ReachabilityChecker` of an
-        object and hand (the executor's arm, table and checks; built once per thread)."""
-        from graspq_core.caching import BoundedCache
+        """A context manager giving a
+        :class:`~graspq_core.execution.reachability.ReachabilityChecker` of an object and hand
+        (the executor's arm, table and checks) to the calling thread alone until the block ends.
+
+        Checkers (two pybullet clients each) are kept in the pipeline's pool, at most
+        :data:`MAX_IDLE_CHECKERS` idle, and lent to whichever thread asks next: an object and
+        hand get as many as were in use at once, not one per thread that ever checked them (the
+        ranker node has 24 threads). A check starts from the arm's initial joints and the
+        candidate's preshape, so which checker answers does not change the answer.
+        """
         from graspq_core.execution.reachability import ReachabilityChecker
-        cache = getattr(self._local, 'checkers', None)
-        if cache is None:
-            cache = self._local.checkers = BoundedCache(4, on_evict=lambda c: c.close())
         obj, model = self.object(object_id, variant), self.hand(hand)
-        return cache.get((object_id, variant, model.name),
-                         lambda: ReachabilityChecker(obj, model))
+        return self._checkers.borrow((object_id, variant, model.name),
+                                     lambda: ReachabilityChecker(obj, model))
 
     def rank(self, object_id: str, hand: str, predictor: 'GraspSuccessPredictor', max_grasps: int,
              min_success_probability: float = 0.0, max_candidates: int = 0, seed: int = 0,
@@ -340,7 +348,8 @@ class GraspPipeline:
             c, r, _ = usable[i]
             reach = None
             if object_pose is not None and reachable_only:
-                reach = self.reachability(object_id, hand).check(c, object_pose.matrix())
+                with self.reachability(object_id, hand) as checker:
+                    reach = checker.check(c, object_pose.matrix())
                 if reach.reason != 'ok':
                     dropped[reach.reason] += 1
                     unreachable += 1

@@ -36,8 +36,8 @@ def _rank(args):
     if args.pose:
         pose = _pose(args.pose)
     else:  # where the simulated executor rests the object: stable pose K on its table
-        checker = pipeline.reachability(args.object, args.hand)
-        pose = Pose.from_matrix(checker.world.resting_pose(args.orientation), 'world')
+        with pipeline.reachability(args.object, args.hand) as checker:
+            pose = Pose.from_matrix(checker.world.resting_pose(args.orientation), 'world')
     result = pipeline.rank_detailed(args.object, args.hand, predictor, args.top,
                                     args.min_success, args.candidates, args.seed, pose,
                                     args.mass, reachable_only=not args.include_unreachable)
