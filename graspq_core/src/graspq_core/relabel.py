@@ -23,18 +23,41 @@ from graspq_core.labels import count_labels, record_labels
 from graspq_core.metrics.adapters import evaluate_contacts
 
 _LOCAL = threading.local()
+#: Hands kept as bodies in the relabelling's pybullet client (least recently used removed first).
+MAX_HAND_BODIES = 8
 
 
-def _hand_body(hand):
-    """A pybullet body of ``hand`` in this thread's DIRECT client (made once)."""
-    from graspq_core.hands.bullet import HandBody
-    cache = getattr(_LOCAL, 'bodies', None)
-    if cache is None or not pb.isConnected(_LOCAL.client):
-        _LOCAL.client = pb.connect(pb.DIRECT)
-        cache = _LOCAL.bodies = {}
-    if hand.name not in cache:
-        cache[hand.name] = HandBody(hand, _LOCAL.client)
-    return cache[hand.name]
+class _HandBodies:
+    """One pybullet client per process for the joints of recorded tries (forward kinematics only:
+    nothing is stepped), its hand bodies used under a lock. A client per thread cost 20 MiB per
+    thread that ever relabelled (a node's executor has several)."""
+
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.client = None
+        self.bodies = None
+
+    def get(self, hand):
+        """The body of ``hand`` (made once); call with :attr:`lock` held."""
+        from graspq_core.caching import BoundedCache
+        from graspq_core.hands.bullet import HandBody
+        if self.client is None or not pb.isConnected(self.client):
+            self.client = pb.connect(pb.DIRECT)
+            self.bodies = BoundedCache(MAX_HAND_BODIES, on_evict=lambda b: pb.removeBody(
+                b.body, physicsClientId=b.client))
+        return self.bodies.get(hand.urdf_path, lambda: HandBody(hand, self.client))
+
+
+_BODIES = _HandBodies()
+
+
+def _forget_parent_client():
+    # a forked child inherits the parent's table (and maybe a held lock), not its client
+    global _BODIES
+    _BODIES = _HandBodies()
+
+
+os.register_at_fork(after_in_child=_forget_parent_client)
 
 
 def joints_in_object_frame(hand, record):
@@ -43,18 +66,20 @@ def joints_in_object_frame(hand, record):
     The hand base pose in the object frame is true_object_pose^-1 * hand_pose (both recorded in
     the world frame).
     """
-    body = _hand_body(hand)
     object_from_hand = record.true_object_pose.inverse('object').compose(record.hand_pose) \
         if record.true_object_pose.frame_id == record.hand_pose.frame_id else None
     if object_from_hand is None:
         raise InputError(f'try {record.try_id}: hand and object poses are in different frames')
-    body.place(object_from_hand.position, object_from_hand.quaternion)
     names = list(record.joint_names)
     positions = list(record.joint_positions if record.joint_positions is not None else [])
     if len(names) != len(positions):
         raise InputError(f'try {record.try_id}: joint names and positions differ in length')
-    body.reset(dict(zip(names, positions)))
-    joints, _ = hand.joint_data(body.body, body.client, body.index)
+    bodies = _BODIES
+    with bodies.lock:
+        body = bodies.get(hand)
+        body.place(object_from_hand.position, object_from_hand.quaternion)
+        body.reset(dict(zip(names, positions)))
+        joints, _ = hand.joint_data(body.body, body.client, body.index)
     return joints
 
 
