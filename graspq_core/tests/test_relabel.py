@@ -82,3 +82,23 @@ def test_relabel_bag_writes_a_new_bag_and_leaves_the_input(executed, tmp_path):
         relabel_bag(bag, str(tmp_path / 'out'))
     with pytest.raises(InputError, match='differ'):
         relabel_bag(bag, bag)
+
+
+def test_relabelling_from_threads_taking_turns_keeps_one_client(executed):
+    # the metric evaluator relabels each executed try on whichever executor thread is free; a
+    # client per thread cost ~20 MiB per thread
+    import threading
+
+    import pybullet as pb
+    records, _ = executed
+    r = next(r for r in records if r.contacts)
+    recompute_metrics(r, friction=0.4)
+    before = {c for c in range(1024) if pb.isConnected(c)}
+    counted = sum(pb.getNumBodies(physicsClientId=c) for c in before)
+    for _ in range(2):
+        for _ in range(4):
+            t = threading.Thread(target=recompute_metrics, args=(r,), kwargs={'friction': 0.4})
+            t.start()
+            t.join()
+    assert {c for c in range(1024) if pb.isConnected(c)} == before
+    assert sum(pb.getNumBodies(physicsClientId=c) for c in before) == counted
