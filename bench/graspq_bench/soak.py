@@ -3,10 +3,11 @@
 Starts the six nodes (`graspq up`'s Suite, in namespace ``--namespace``), warms them up, then
 sends ``--ranks`` RankGrasps requests (cycling over objects, hands and seeds) and ExecuteGrasp
 goals of five tries each until ``--tries`` tries are done. The resident memory (VmRSS) of every
-node is read when the suite is ready, after the warm-up (the reference: first requests load meshes,
-hands and models once, and each executor thread of each node meets each of them), after the
-RankGrasps and at the end; the figure is the growth from warm-up to end (target: <= 5 %). Not
-part of ``make bench`` (it runs for about half an hour): run it by name.
+node is read when the suite is ready, after the warm-up (the reference: the first requests load
+meshes, hands and models once and build the pybullet worlds and reachability checkers of each
+object and hand, which the nodes' threads then borrow in turn), after the RankGrasps and at the
+end; the figure is the growth from warm-up to end (target: <= 5 %). Not part of ``make bench``
+(it runs for about half an hour): run it by name.
 Needs ROS (``source env.sh``).
 """
 
@@ -26,8 +27,8 @@ def add_arguments(p):
     p.add_argument('--tries', type=int, default=1000, help='executed tries (default 1000)')
     p.add_argument('--candidates', type=int, default=20, help='candidates per RankGrasps')
     p.add_argument('--warmup', type=int, default=100,
-                   help='RankGrasps (and a tenth as many goals) before the reference RSS: each '
-                        'executor thread of each node meets every object and hand once')
+                   help='RankGrasps (and a tenth as many goals) before the reference RSS; they '
+                        'cycle over the objects, hands and seeds, so 20 meet each once')
     p.add_argument('--namespace', default='/soak')
     p.add_argument('--out', default=None, help='also write the figures as JSON here')
 
