@@ -41,11 +41,12 @@ class _HandBodies:
         """The body of ``hand`` (made once); call with :attr:`lock` held."""
         from graspq_core.caching import BoundedCache
         from graspq_core.hands.bullet import HandBody
-        if self.client is None or not pb.isConnected(self.client):
+        bodies = self.bodies
+        if bodies is None or self.client is None or not pb.isConnected(self.client):
             self.client = pb.connect(pb.DIRECT)
-            self.bodies = BoundedCache(MAX_HAND_BODIES, on_evict=lambda b: pb.removeBody(
+            self.bodies = bodies = BoundedCache(MAX_HAND_BODIES, on_evict=lambda b: pb.removeBody(
                 b.body, physicsClientId=b.client))
-        return self.bodies.get(hand.urdf_path, lambda: HandBody(hand, self.client))
+        return bodies.get(hand.urdf_path, lambda: HandBody(hand, self.client))
 
 
 _BODIES = _HandBodies()

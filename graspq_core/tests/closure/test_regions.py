@@ -26,9 +26,9 @@ def can():
 
 def side(obj, hand, standoff=0.0):
     """Approaching the can's axis horizontally along world -x, at half its height."""
-    world = closure_world(obj, hand)
     o = upright_orientation(obj)
-    rest = world.resting_pose(o)
+    with closure_world(obj, hand) as world:
+        rest = world.resting_pose(o)
     lo, hi = obj.bounds
     centre = rest[:3, :3] @ np.r_[obj.center[:2], (lo[2] + hi[2]) / 2] + rest[:3, 3]
     pose = np.eye(4)

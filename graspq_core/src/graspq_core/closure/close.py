@@ -69,7 +69,8 @@ def _forget_parent_worlds():
 os.register_at_fork(after_in_child=_forget_parent_worlds)
 
 
-def closure_world(obj: 'ObjectModel', hand: 'HandModel', config: Any = None) -> 'AbstractContextManager[World]':
+def closure_world(obj: 'ObjectModel', hand: 'HandModel',
+                  config: Any = None) -> 'AbstractContextManager[World]':
     """A context manager giving a world without an arm for closing ``hand`` on ``obj``, for the
     calling thread alone until the block ends (threads never share a pybullet client at once).
 
