@@ -122,9 +122,9 @@ def test_the_evaluator_closes_in_the_resting_pose_nearest_the_given_object_pose(
     got = evaluate(lying)
     ok = [r.status == 'ok' for r in expected]
     assert any(ok) and [status == 0 for status, _ in got] == ok
-    # the same closures, not bit for bit: the node's closings came out 1e-5 relative off the
-    # in-process ones in a clean-clone run (pooled worlds that served other closings before; the
-    # cause is not pinned down)
+    # the same closures, not bit for bit: the node's came out 1e-5 relative off the in-process
+    # ones in a clean-clone run, while in process they repeat bit for bit (40 of 40, with other
+    # closings in between); the cause is not pinned down
     assert [qa1 for status, qa1 in got if status == 0] == pytest.approx(
         [r.metrics.raw['QA1'] for r in expected if r.status == 'ok'], rel=1e-3)
     standing = evaluate(None)                    # pose 0 closes otherwise
