@@ -36,6 +36,7 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 import pybullet as pb
+from scipy.spatial.transform import Rotation
 
 from graspq_core.caching import BoundedCache
 from graspq_core.closure.contacts import _merge
@@ -48,15 +49,6 @@ SPACING = 0.002
 REACH = 0.05
 _SURFACES = BoundedCache(8)
 _PLANES = BoundedCache(16)
-
-
-def _rpy(rpy):
-    r, p, y = rpy
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), \
-        math.sin(y)
-    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-                     [-sp, cp * sr, cp * cr]])
 
 
 def _grid(length, spacing):
@@ -137,7 +129,8 @@ def link_surfaces(urdf_path, spacing=SPACING):
                     p = sphere_points(float(sphere.get('radius', 0.0)), spacing)
                 else:
                     continue
-                parts.append(p @ _rpy(rpy).T + xyz)
+                # URDF rpy: fixed-axis roll, pitch, yaw (scipy's extrinsic 'xyz')
+                parts.append(p @ Rotation.from_euler('xyz', rpy).as_matrix().T + xyz)
             if parts:
                 out[link.get('name')] = np.vstack(parts)
         return out
