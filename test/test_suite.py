@@ -122,14 +122,100 @@ def test_the_evaluator_closes_in_the_resting_pose_nearest_the_given_object_pose(
     got = evaluate(lying)
     ok = [r.status == 'ok' for r in expected]
     assert any(ok) and [status == 0 for status, _ in got] == ok
-    # the same closures, not bit for bit: the node's came out 1e-5 relative off the in-process
-    # ones in a clean-clone run, while in process they repeat bit for bit (40 of 40, with other
-    # closings in between); the cause is not pinned down
-    assert [qa1 for status, qa1 in got if status == 0] == pytest.approx(
-        [r.metrics.raw['QA1'] for r in expected if r.status == 'ok'], rel=1e-3)
-    standing = evaluate(None)                    # pose 0 closes otherwise
-    assert [s for s, _ in standing] != [s for s, _ in got] or \
-        [q for _, q in standing] != pytest.approx([q for _, q in got], rel=1e-3)
+    # bit for bit: a closing is a function of its inputs alone, whatever the node closed before
+    # (World._restore; graspq_core/tests/closure/test_purity.py)
+    assert [qa1 for status, qa1 in got if status == 0] == \
+        [r.metrics.raw['QA1'] for r in expected if r.status == 'ok']
+    assert evaluate(lying) != evaluate(None)    # pose 0 (standing) closes otherwise
+
+
+def _metric_rows(evaluations):
+    fields = ('qa1', 'qa2', 'qa3', 'qb1', 'qb2', 'qb3', 'qc1', 'qc2', 'qd1', 'qd2')
+    # repr: exact, and a NaN metric equals itself
+    return {e.candidate.id: (e.closure_status, tuple(repr(getattr(e.metrics, f)) for f in fields),
+                             e.metrics.force_closure) for e in evaluations}
+
+
+def _reprs(metrics):
+    return tuple(repr(float(v)) for v in metrics.raw.values())
+
+
+def test_answers_do_not_depend_on_what_the_nodes_served_before(suite, tmp_path, monkeypatch):
+    """EvaluateGrasps and RankGrasps give the same answer before and after a varied history of
+    requests (other objects, hands and resting poses), equal bit for bit to closings in new
+    worlds of this process and to an in-process ranking with its grasp tables cold and warm."""
+    import numpy as np
+    from graspq_core import grasp_tables
+    from graspq_core.closure import close_candidate
+    from graspq_core.objects import load_object
+    from graspq_core.ranking import GraspPipeline
+    from graspq_core.simulation.world import World
+    from graspq_core.types import Pose
+    from graspq_nodes import conversions as cv
+    node = suite['node']
+    lying = np.array(load_object(OBJECT).stable_poses()[1][0], float)
+    lying[0, 3], lying[1, 3], lying[2, 3] = 0.5, 0.0, lying[2, 3] + 0.30   # on the table
+    lying_msg = cv.pose_to_msg(Pose.from_matrix(lying, 'world'))
+    candidates = list(call(node, GenerateCandidates, '/graspq/generate_candidates',
+                           GenerateCandidates.Request(object_id=OBJECT, hand=HAND,
+                                                      max_candidates=60, seed=1, quiet=True,
+                                                      object_pose=lying_msg), 60)
+                      .candidates.candidates)
+    assert candidates
+
+    def evaluate(object_id, msgs, pose_msg):
+        answer = call(node, EvaluateGrasps, '/graspq/evaluate_grasps', EvaluateGrasps.Request(
+            object_id=object_id, candidates=msgs, object_pose=pose_msg), 120)
+        assert answer.success, answer.message
+        return _metric_rows(answer.evaluations)
+
+    def ranked(**kw):
+        r = rank(node, max_grasps=5, **kw)
+        assert r.success, r.message
+        return [(g.evaluation.candidate.id, g.prediction.success_probability)
+                for g in r.grasps], _metric_rows([g.evaluation for g in r.grasps])
+
+    upright = resting_pose(OBJECT, 0.5, 0.0)
+    before = evaluate(OBJECT, candidates, lying_msg)
+    ranked_before = ranked(object_pose=upright)
+    # a varied history: other objects, hands and poses, published sets, a model-free stage
+    ranked(object_id='mug', hand='sdh', object_pose=resting_pose('mug', 0.5, 0.0))
+    ranked(hand='sdh', object_pose=upright, seed=11)
+    evaluate(OBJECT, candidates[::2], upright)
+    ranked(object_pose=lying_msg, seed=2)
+    assert evaluate(OBJECT, candidates, lying_msg) == before
+    assert ranked(object_pose=upright) == ranked_before
+
+    # closings in new worlds of this process (one world per closing, resting pose 1)
+    obj = load_object(OBJECT)
+    fresh = {}
+    for msg in candidates:
+        world = World.create(obj, HAND, None, arm=False)
+        try:
+            r = close_candidate(obj, HAND, cv.candidate_from_msg(msg), 1, world=world)
+        finally:
+            world.close()
+        fresh[msg.id] = r
+    for cid, (status, values, _) in before.items():
+        r = fresh[cid]
+        assert (status == 0) == (r.status == 'ok'), cid
+        if status == 0 and r.metrics is not None:
+            assert values == _reprs(r.metrics), cid
+
+    # the ranking in process, grasp tables cold (a cache of its own) and then warm
+    monkeypatch.setenv('GRASPQ_CACHE', str(tmp_path / 'cache'))
+    grasp_tables.forget_tables()
+    pose = cv.pose_from_msg(upright)
+    ids, rows = ranked_before
+    for attempt in ('cold', 'warm'):
+        pipeline = GraspPipeline(tables=True)
+        table = pipeline.generate(OBJECT, HAND, 40, 3, pose)
+        by_id = {c.id: c for c in table}
+        closures = pipeline.closures(OBJECT, HAND, [by_id[cid] for cid, _ in ids], 40, 3, 0, 0)
+        for (cid, _), r in zip(ids, closures):
+            _, values, _ = rows[cid]
+            assert r.status == 'ok' and values == _reprs(r.metrics), (attempt, cid)
+    grasp_tables.forget_tables()
 
 
 def test_bad_requests_get_clear_answers_and_the_nodes_keep_serving(suite):

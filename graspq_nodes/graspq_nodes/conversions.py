@@ -16,6 +16,10 @@ from sensor_msgs.msg import JointState
 from graspq_core.constants import GRASP_CLASSES, METRIC_NAMES, PROTOCOL_STEPS, SCORES
 from graspq_core.errors import InputError
 from graspq_core.types import Contact, ExperimentalGrasp, Pose
+
+#: |q| - 1 of a quaternion normalised in float64 (a few ulps): such a quaternion is used as sent
+UNIT_ROUNDING = 1e-12
+
 CLOSURE_STATUS = {'ok': GraspEvaluation.CLOSURE_OK,
                   'in_collision': GraspEvaluation.CLOSURE_IN_COLLISION,
                   'no_contact': GraspEvaluation.CLOSURE_NO_CONTACT,
@@ -50,7 +54,9 @@ def pose_from_msg(msg, default_frame=None):
     norm = float(np.linalg.norm(q))
     if not math.isclose(norm, 1.0, abs_tol=1e-3):
         raise InputError(f'pose quaternion is not normalised (|q| = {norm:.6g})')
-    return Pose(p, q / norm, frame)
+    # a quaternion that is unit to rounding is kept bit for bit: divided by its norm, its last
+    # bits moved, and a closing from the candidate differed from the sender's by 1e-5
+    return Pose(p, q if abs(norm - 1.0) <= UNIT_ROUNDING else q / norm, frame)
 
 
 def point_msg(v):

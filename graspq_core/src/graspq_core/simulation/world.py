@@ -53,6 +53,9 @@ if TYPE_CHECKING:
 TABLE_THICKNESS = 0.04
 #: m above the table top where a world without an arm keeps its hand between uses
 HAND_PARK = 1.0
+#: World positions (m) of the hand, the object and the arm's base while a saved state is
+#: restored: far from the scene and from each other (:meth:`World._restore`).
+_APART = ((0.0, 0.0, 50.0), (0.0, 50.0, 50.0), (50.0, 0.0, 50.0))
 
 
 def pose_matrix(position, quaternion):
@@ -258,8 +261,37 @@ class World:
         self.disturbance = np.zeros(3)
         self.mhand.pre_step = self._object_forces
         self.park_robot()
+        self._park_target = self.target.copy()
+        self._open = self.mhand.configuration()
+        self._command_canonically()
         # every resting pose settles from this state, whatever ran in the world before
         self._initial = pb.saveState(physicsClientId=c)
+
+    def _command_canonically(self):
+        # pybullet's saveState holds bodies, velocities and contacts, not commands: the motors'
+        # targets and forces, the mount's target and the disturbance of whatever ran last stayed
+        # in force after a restore. Fingers still closing on a parked hand changed how the
+        # object settled into a new resting pose (the solver's residual test spans every
+        # constraint), and every closing in that pose after it. Each restore sets them here.
+        self.disturbance[:] = 0.0
+        self.mhand.command(self._open, np.full(len(self._open), self.mhand.hold_torque))
+        self.hold_hand(self._park_target)
+
+    def _restore(self, state):
+        """Restore a saved state and the commands it was saved under: the world then goes on
+        exactly as a new world does from that state, whatever ran in it in between."""
+        c = self.client
+        bodies = (self.hand_body, self.object_body) + (() if self.arm is None else (self.arm,))
+        for body, position in zip(bodies, _APART):
+            pb.resetBasePositionAndOrientation(body, position, (0.0, 0.0, 0.0, 1.0),
+                                               physicsClientId=c)
+        # the broadphase drops the pairs the last run made (fingers on the object, the object on
+        # the table) and their contact manifolds, so restoreState builds every manifold anew in
+        # the sorted pair order, as in a new world. A manifold that outlived the restore kept
+        # its place in the solver's order, and closings after it differed from a new world's
+        pb.performCollisionDetection(physicsClientId=c)
+        pb.restoreState(state, physicsClientId=c)
+        self._command_canonically()
 
     def _load_arm(self):
         c = self.client
@@ -363,8 +395,7 @@ class World:
         key = int(orientation_id)
         if key not in cache:
             start = self.stable_pose(key)
-            pb.restoreState(self._initial, physicsClientId=self.client)
-            self.park_robot()
+            self._restore(self._initial)
             self.set_object_pose(start)
             limit = int(float(self.cfg.protocol.rest_time) / self.dt)
             check = max(int(0.05 / self.dt), 1)
@@ -380,7 +411,7 @@ class World:
         """Reset the whole simulation (bodies, velocities, contact caches) to the state saved
         when stable pose ``orientation_id`` came to rest: the start of every try."""
         self.resting_pose(orientation_id)
-        pb.restoreState(self._resting[int(orientation_id)][1], physicsClientId=self.client)
+        self._restore(self._resting[int(orientation_id)][1])
 
     def set_object_pose(self, world_from_object):
         """Teleport the object (its mesh frame to ``world_from_object``, (4, 4)) at rest."""
