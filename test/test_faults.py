@@ -132,6 +132,34 @@ CALLER = textwrap.dedent('''
 ''')
 
 
+def test_a_request_without_a_pose_waits_for_the_first_tracked_one(other):
+    """/other has no tracker: a request without a pose waits pose_wait_s (5 s) for one, then
+    answers the error; one published while a request waits is the pose it ranks for."""
+    from geometry_msgs.msg import PoseStamped
+    from graspq_msgs.srv import RankGrasps
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    node = other['node']
+    request = RankGrasps.Request(object_id='bottle', hand='barrett', max_grasps=3,
+                                 max_candidates=10, seed=1)
+    start = time.monotonic()
+    r = call(node, RankGrasps, f'{NS}/rank_grasps', request, timeout=60)
+    assert not r.success and 'pose_wait_s' in r.message and 'object_pose' in r.message
+    assert time.monotonic() - start >= 4.5
+    client = node.create_client(RankGrasps, f'{NS}/rank_grasps')
+    pub = node.create_publisher(PoseStamped, f'{NS}/object_pose',
+                                QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE))
+    try:
+        assert client.wait_for_service(timeout_sec=30)
+        future = client.call_async(request)
+        time.sleep(1.0)   # the request is waiting now
+        # volatile: publish until the ranker's subscription has matched and answered
+        assert wait_for(lambda: pub.publish(world_pose()) or future.done(), 60, period=0.2)
+        assert future.result().success, future.result().message
+    finally:
+        node.destroy_publisher(pub)
+        node.destroy_client(client)
+
+
 def test_an_abandoned_request_stops_working(other, tmp_path):
     log = other['logs'] / 'metric_evaluator.log'
     script = tmp_path / 'caller.py'

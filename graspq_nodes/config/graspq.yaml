@@ -43,6 +43,7 @@
     max_candidates: 200
     max_candidates_limit: 2000
     stage_timeout: 60.0
+    pose_wait_s: 5.0                   # a request without a pose waits this long for the first tracked one
     generate_candidates_service: generate_candidates
     evaluate_grasps_service: evaluate_grasps
     predict_grasps_service: predict_grasps

@@ -78,8 +78,14 @@ class GraspRanker(GuardedNode):
                                        'hand out only grasps the executor can carry out at the '
                                        'object pose (world frame of the executor)',
                                        read_only=True)
+        self._pose_wait = declare(self, 'pose_wait_s', 5.0,
+                                  's a request without an object pose waits for the first '
+                                  'tracked pose (a stack may ask before its tracker runs)',
+                                  read_only=True)
+        check.finite(self._pose_wait, 'pose_wait_s', 0.0, 600.0)
         self._latest_pose = None
         self._pose_lock = threading.Lock()
+        self._first_pose = threading.Event()
         group = ReentrantCallbackGroup()
         from graspq_nodes.stage import Stage
         # objects and hands under the node's file policy: the context and the arm's checks need
@@ -109,16 +115,20 @@ class GraspRanker(GuardedNode):
         pose = self.workspace.object_pose(msg, 'tracked object pose')
         with self._pose_lock:
             self._latest_pose = pose
+        self._first_pose.set()
 
-    def _object_pose(self, request):
+    def _object_pose(self, request, work):
         if request.object_pose.header.frame_id:
             return self.workspace.object_pose(request.object_pose)
+        end = time.monotonic() + self._pose_wait
+        while not self._first_pose.wait(min(PRESENCE_POLL, max(end - time.monotonic(), 0.0))):
+            work.check()   # the caller went away, the deadline passed or the node stops
+            if time.monotonic() >= end:
+                raise InputError(f'no object pose given and none received on '
+                                 f'{self.resolve_topic_name(names.OBJECT_POSE)} within '
+                                 f'{self._pose_wait:g} s (pose_wait_s)')
         with self._pose_lock:
-            latest = self._latest_pose
-        if latest is None:
-            raise InputError(f'no object pose given and none received on '
-                             f'{self.resolve_topic_name(names.OBJECT_POSE)}')
-        return latest
+            return self._latest_pose
 
     # --- the stages through their services ------------------------------------------------------
     def _call(self, name, request, work):
@@ -268,7 +278,7 @@ class GraspRanker(GuardedNode):
         seed = check.seed(request.seed)
         n_candidates = check.count(request.max_candidates or self._default_candidates, self._cap,
                                    'max_candidates')
-        object_pose = self._object_pose(request)
+        object_pose = self._object_pose(request, work)
 
         def context_of():
             # resolved where the stages have checked the names: their errors reach the caller

@@ -159,7 +159,8 @@ def benchmark_hands(hands, objects, out_dir, candidates=100, seed=0, jobs=None, 
     Parameters
     ----------
     hands : sequence of str, hand names or hand folders (variants)
-    objects : sequence of str, built-in object ids or mesh paths
+    objects : sequence of str (built-in object ids) or dict (:func:`load_object` keyword
+        arguments, e.g. a mesh path with its ``mass`` or ``density``)
     out_dir : str or Path, tables go to ``out_dir/tables``
     candidates : int, candidates per hand and object (Table 4.2 generator, ``max_candidates``)
     seed : int
@@ -193,7 +194,10 @@ def benchmark_hands(hands, objects, out_dir, candidates=100, seed=0, jobs=None, 
     names = [m.name for m in models]
     if len(set(names)) != len(names):
         raise InputError(f'hands must have distinct names, got {", ".join(names)}')
-    loaded = {o: load_object(o) for o in objects}
+    # an object is a name or load_object's keyword arguments (a mesh path with its mass)
+    specs = [o if isinstance(o, dict) else {'name': o} for o in objects]
+    objects = [s['name'] for s in specs]
+    loaded = {s['name']: load_object(**s) for s in specs}
     out = Path(out_dir)
     params = CandidateParams(max_candidates=int(candidates))
     count_rows, grasp_parts, runs, seconds = [], [], [], {}

@@ -5,6 +5,7 @@ Each writes a report folder (``report.md`` with PNGs, CSVs and JSON beside it) u
 
 import json
 
+from graspq_core.cli import object_options
 from graspq_core.engine import add_engine_arguments, engine_choice
 from graspq_core.errors import GraspqError, InputError
 
@@ -73,12 +74,11 @@ def _sensitivity(args):
     from graspq_core.analysis.runners import write_sensitivity_report
     from graspq_core.analysis.sensitivity import run_sensitivity
     from graspq_core.hands import load_hand
-    from graspq_core.objects import load_object
     close_candidate, generate_candidates, CandidateParams = _closure_functions()
     if args.references < 1 or args.variations < 1:
         raise InputError('--references and --variations must be positive')
     ranges, medians, source = _thresholds(args)
-    obj = load_object(args.object)
+    obj = object_options.load(args)
     hand = load_hand(args.hand)
     candidates = generate_candidates(obj, hand, CandidateParams(
         max_candidates=max(args.candidates, args.references)), seed=args.seed)
@@ -139,7 +139,7 @@ def register(subparsers):
 
     p = sub.add_parser('sensitivity', help='GSI / GSI_N under hand pose errors (4.3)')
     common(p, data=False)
-    p.add_argument('--object', required=True, help='object id or mesh path')
+    object_options.add_object_arguments(p)
     p.add_argument('--hand', required=True, help='hand name')
     p.add_argument('--references', type=int, default=20,
                    help='reference grasps in force closure (default 20)')

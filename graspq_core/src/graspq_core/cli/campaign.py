@@ -3,6 +3,7 @@
 import json
 import sys
 
+from graspq_core.cli.object_options import add_object_arguments, mass_options, object_names
 from graspq_core.engine import add_engine_arguments, engine_choice
 from graspq_core.errors import InputError
 
@@ -14,10 +15,8 @@ def _split(text):
 def _run(args):
     from graspq_core.execution.campaign_grid import run_campaigns
     from graspq_core.execution.clusters import StopRule
-    from graspq_core.objects import list_objects
-    objects = _split(args.objects)
-    if objects == ['all']:
-        objects = [o['id'] if isinstance(o, dict) else getattr(o, 'id', o) for o in list_objects()]
+    objects = object_names(args)
+    given = mass_options(args)
     variants = _split(args.weights)
     if set(variants) - {'light', 'heavy'} or not variants:
         raise InputError(f'--weights takes light and/or heavy, got {args.weights!r}')
@@ -25,7 +24,8 @@ def _run(args):
                             orientations=args.orientations, variants=variants,
                             generate=args.generate, selection=args.select,
                             rule=StopRule.parse(args.tries), seed=args.seed, jobs=args.jobs,
-                            record_stream=args.stream, mass=args.mass, density=args.density,
+                            record_stream=args.stream, mass=given.get('mass'),
+                            density=given.get('density'),
                             progress=not args.json or sys.stderr.isatty(),
                             engine=engine_choice(args))
     if args.json:
@@ -47,7 +47,7 @@ def register(subparsers):
         description='For every object and hand: generate candidates, close them, select some, '
                     'run the lift protocol 3-5 times per candidate, gravity vector and weight; '
                     'write a bag and try table per run and one merged OUT/tries.csv.')
-    p.add_argument('--objects', required=True, help="comma-separated ids or mesh paths, or 'all'")
+    add_object_arguments(p, many=True)
     p.add_argument('--hands', required=True, help='comma-separated hand names')
     p.add_argument('--out', required=True, help='output folder')
     p.add_argument('--per-object', type=int, default=8, help='candidates per object and hand')
@@ -58,8 +58,6 @@ def register(subparsers):
     p.add_argument('--tries', default='3-5', help='valid tries per cluster, MIN-MAX')
     p.add_argument('--seed', type=int, default=0)
     add_engine_arguments(p)
-    p.add_argument('--mass', type=float, help='kg, for mesh paths')
-    p.add_argument('--density', type=float, help='kg/m^3, for mesh paths')
     p.add_argument('--stream', action='store_true',
                    help='record pose and joint streams in the bags (bigger bags)')
     p.add_argument('--json', action='store_true', help='print a JSON summary')

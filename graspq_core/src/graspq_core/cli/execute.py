@@ -3,6 +3,7 @@
 import json
 import sys
 
+from graspq_core.cli.object_options import add_object_arguments, object_spec
 from graspq_core.engine import add_engine_arguments, engine_choice, summary_line
 from graspq_core.errors import InputError
 
@@ -12,10 +13,7 @@ def _execute(args):
     from graspq_core.execution.clusters import StopRule
     if args.top is not None and args.top < 1:
         raise InputError(f'--top must be at least 1, got {args.top}')
-    spec = {'name': args.object}
-    for key in ('mass', 'density'):
-        if getattr(args, key) is not None:
-            spec[key] = getattr(args, key)
+    spec = object_spec(args)
     variants = tuple(v.strip() for v in args.weights.split(',') if v.strip())
     for v in variants:
         if v not in ('light', 'heavy'):
@@ -65,10 +63,8 @@ def register(subparsers):
         description='Pick candidates (generated, or from a candidates.csv), run 3-5 tries per '
                     'candidate, orientation and weight with the thesis protocol, and write the '
                     'tries to tries.csv and a rosbag2 bag.')
-    p.add_argument('--object', required=True, help='built-in object id or mesh path')
+    add_object_arguments(p)
     p.add_argument('--hand', required=True, help='hand name or folder')
-    p.add_argument('--mass', type=float, help='kg, for a user mesh (no variants then)')
-    p.add_argument('--density', type=float, help='kg/m^3, for a user mesh')
     p.add_argument('--top', type=int, help='candidates to execute (default 5)')
     p.add_argument('--candidates', metavar='TABLE',
                    help='a candidates.csv (graspq generate) to pick from, instead of generating')

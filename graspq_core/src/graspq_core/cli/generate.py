@@ -3,16 +3,9 @@
 import json
 import os
 
+from graspq_core.cli.object_options import add_object_arguments, object_spec
 from graspq_core.engine import add_engine_arguments, engine_choice
 from graspq_core.errors import InputError
-
-
-def _object_spec(args):
-    spec = {'name': args.object}
-    for key in ('variant', 'mass', 'density'):
-        if getattr(args, key, None) is not None:
-            spec[key] = getattr(args, key)
-    return spec
 
 
 def _params(args):
@@ -33,7 +26,7 @@ def _generate(args):
         os.makedirs(out, exist_ok=True)
     except OSError as exc:
         raise InputError(f'--out {out}: cannot make the folder ({exc.strerror})') from None
-    summary = generate_table(_object_spec(args), args.hand, out, seed=args.seed, jobs=args.jobs,
+    summary = generate_table(object_spec(args), args.hand, out, seed=args.seed, jobs=args.jobs,
                              params=_params(args), engine=engine_choice(args))
     if args.json:
         print(json.dumps(summary))
@@ -51,7 +44,7 @@ def _render(args):
     from graspq_core.hands import load_hand
     from graspq_core.objects import load_object
     from graspq_core.render import render_grasp
-    obj = load_object(**_object_spec(args))
+    obj = load_object(**object_spec(args))
     hand = load_hand(args.hand)
     cands = {c.id: c for c in generate_candidates(obj, hand, _params(args), seed=args.seed)}
     if args.candidate not in cands:
@@ -68,11 +61,8 @@ def _render(args):
 
 
 def _common(p):
-    p.add_argument('--object', required=True, help='built-in object id or mesh path')
+    add_object_arguments(p, variant=True)
     p.add_argument('--hand', required=True, help='hand name (graspq hands list) or folder')
-    p.add_argument('--variant', choices=('light', 'heavy'), default=None)
-    p.add_argument('--mass', type=float, default=None, help='object mass, kg (user meshes)')
-    p.add_argument('--density', type=float, default=None, help='object density, kg/m^3')
     p.add_argument('--max', type=int, default=1000, help='candidate cap (default 1000)')
     p.add_argument('--seed', type=int, default=0)
     p.add_argument('--method', choices=('rays', 'random'), default='rays')

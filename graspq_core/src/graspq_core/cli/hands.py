@@ -3,6 +3,7 @@ benchmark (thesis 6.2, 6.4) and design sweeps (thesis 6.5)."""
 
 import json
 
+from graspq_core.cli import object_options
 from graspq_core.engine import add_engine_arguments, engine_choice
 from graspq_core.hands import list_hands, load_hand
 
@@ -57,6 +58,10 @@ def _names(text, what):
     return names
 
 
+def _object_specs(args):
+    return object_options.specs_of_names(args, _names(args.objects, 'objects'))
+
+
 def _print(args, summary, lines):
     if args.json:
         print(json.dumps(summary, indent=2))
@@ -67,7 +72,7 @@ def _print(args, summary, lines):
 def _benchmark(args):
     from graspq_core.analysis.hand_benchmark import (benchmark_hands, timing_note,
                                                      write_benchmark_report)
-    result = benchmark_hands(_names(args.hands, 'hands'), _names(args.objects, 'objects'),
+    result = benchmark_hands(_names(args.hands, 'hands'), _object_specs(args),
                              args.out, candidates=args.candidates, seed=args.seed,
                              jobs=args.jobs, model=args.model,
                              sensitivity_references=args.sensitivity_references,
@@ -88,7 +93,7 @@ def _sweep(args):
     from graspq_core.analysis.sweep import run_sweep, write_sweep_report
     from graspq_core.hands.variants import parse_range
     grid = [parse_range(p) for p in args.param]
-    designs, result, best = run_sweep(args.hand, grid, _names(args.objects, 'objects'), args.out,
+    designs, result, best = run_sweep(args.hand, grid, _object_specs(args), args.out,
                                       candidates=args.candidates, seed=args.seed, jobs=args.jobs,
                                       model=args.model,
                                       sensitivity_references=args.sensitivity_references,
@@ -102,7 +107,7 @@ def _sweep(args):
 
 
 def _evaluation_options(p, sensitivity_default):
-    p.add_argument('--objects', required=True, help='comma-separated object ids or mesh paths')
+    object_options.add_object_arguments(p, many=True)
     p.add_argument('--out', required=True, help='output folder (tables, report.md, PNGs, CSVs)')
     p.add_argument('--candidates', type=int, default=100,
                    help='candidates per hand and object (default 100; thesis 1000)')

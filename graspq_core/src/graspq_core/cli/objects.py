@@ -4,6 +4,7 @@ import json
 
 import numpy as np
 
+from graspq_core.cli import object_options
 from graspq_core.objects import BUILTINS, VARIANTS, list_objects, load_object
 
 
@@ -27,8 +28,8 @@ def _list(args):
 
 
 def _show(args):
-    obj = load_object(args.object, variant=args.variant, mass=args.mass, density=args.density,
-                      scale=args.scale)
+    obj = load_object(args.object, variant=args.variant, scale=args.scale,
+                      **object_options.mass_options(args))
     info = obj.summary()
     if args.json:
         print(json.dumps(info))
@@ -51,7 +52,8 @@ def register(subparsers):
     p_show = sub.add_parser('show', help='physical properties of one object')
     p_show.add_argument('object', help='built-in id or path to an OBJ/STL/PLY mesh')
     p_show.add_argument('--variant', choices=VARIANTS, default=None, help='built-in weight')
-    p_show.add_argument('--mass', type=float, default=None, help='mass, kg')
+    p_show.add_argument('--mass', type=float, default=None,
+                        help='mass, kg: needed by a mesh path (or --density)')
     p_show.add_argument('--density', type=float, default=None, help='density, kg/m^3')
     p_show.add_argument('--scale', type=float, default=1.0,
                         help='mesh units to metres (0.001 for mm)')

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from graspq_core.cli import object_options
 from graspq_core.errors import InputError
 
 
@@ -33,6 +34,7 @@ def _rank(args):
         raise InputError(f'--candidates must be at least 1, got {args.candidates}')
     predictor = load_model(args.model) if args.model else load_default_predictor()
     pipeline = GraspPipeline()
+    object_options.into_pipeline(pipeline, args)   # its mass from --mass / --density or the library
     if args.pose:
         pose = _pose(args.pose)
     else:  # where the simulated executor rests the object: stable pose K on its table
@@ -40,7 +42,7 @@ def _rank(args):
             pose = Pose.from_matrix(checker.world.resting_pose(args.orientation), 'world')
     result = pipeline.rank_detailed(args.object, args.hand, predictor, args.top,
                                     args.min_success, args.candidates, args.seed, pose,
-                                    args.mass, reachable_only=not args.include_unreachable)
+                                    reachable_only=not args.include_unreachable)
     rows = [_row(g) for g in result.ranked]
     if args.json:
         print(json.dumps({'object': args.object, 'hand': args.hand,
@@ -85,13 +87,12 @@ def register(subparsers):
         description='Generate candidates, close them, keep those the arm can execute at the '
                     'object pose, predict their success and print the best: the pipeline of '
                     'the RankGrasps service, in this process.')
-    p.add_argument('--object', required=True, help='built-in object id or mesh path')
+    object_options.add_object_arguments(p)
     p.add_argument('--hand', required=True, help='hand name or folder')
     p.add_argument('--pose', help='object pose in the world frame, x,y,z,qx,qy,qz,qw (default: '
                                   "stable pose --orientation resting on the executor's table)")
     p.add_argument('--orientation', type=int, default=0,
                    help='stable pose index when no --pose is given (default 0, most probable)')
-    p.add_argument('--mass', type=float, help='object mass, kg (default: the library value)')
     p.add_argument('--top', type=int, default=10, help='grasps to return (default 10)')
     p.add_argument('--candidates', type=int, default=200, help='candidates to generate')
     p.add_argument('--min-success', type=float, default=0.0,

@@ -3,6 +3,7 @@
 import json
 import time
 
+from graspq_core.cli import object_options
 from graspq_core.engine import add_engine_arguments, engine_choice
 from graspq_core.errors import InputError
 
@@ -18,10 +19,7 @@ def _build(args):
     pipeline = GraspPipeline()
     rows = []
     for object_id in args.object:
-        obj = pipeline.object(object_id) if not args.mass else None
-        if obj is None:
-            from graspq_core.objects import load_object
-            obj = load_object(object_id, mass=args.mass)
+        obj = object_options.load(args, object_id)
         pipeline.register_object(obj.id, obj)
         for hand_name in args.hand:
             hand = load_hand(hand_name)
@@ -52,10 +50,8 @@ def register(subparsers):
                        description='Generate the candidates of each object x hand and close '
                                    'them all (all cores), so that later RankGrasps calls with '
                                    'the same --candidates and --seed only filter and predict.')
-    b.add_argument('--object', action='append', required=True,
-                   help='built-in object id or mesh path (repeatable)')
+    object_options.add_object_arguments(b, repeat=True)
     b.add_argument('--hand', action='append', required=True, help='hand name (repeatable)')
-    b.add_argument('--mass', type=float, default=None, help='object mass, kg (user meshes)')
     b.add_argument('--candidates', type=int, default=200,
                    help='candidates per table (RankGrasps max_candidates; default 200)')
     b.add_argument('--seed', type=int, default=0)
