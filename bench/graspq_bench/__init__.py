@@ -23,8 +23,9 @@ BENCHES = {
     'fidelity': 'fidelity',
     'engine': 'engine',
     'ranking': 'ranking',
+    'sampler': 'sampler',
     'soak': 'soak',
     'ros-backend': 'ros_backend',
 }
 #: Benchmarks ``make bench`` leaves out (they run for long); run them by name.
-MANUAL = ('soak', 'ros-backend')
+MANUAL = ('soak', 'ros-backend', 'sampler')

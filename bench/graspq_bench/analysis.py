@@ -48,7 +48,8 @@ def _closure_rate(budget):
     except ImportError:
         return None, 0
     obj, hand = load_object('bottle'), load_hand('barrett')
-    cand = generate_candidates(obj, hand, CandidateParams(max_candidates=5), seed=0)[0]
+    cand = generate_candidates(obj, hand, CandidateParams(sampler='thesis', max_candidates=5),
+                               seed=0)[0]
     close_candidate(obj, hand, cand)   # loads the bodies: not part of the rate
     poses, _ = perturb_pose(cand.pose, 1000, seed=0)
     count, start = 0, time.perf_counter()

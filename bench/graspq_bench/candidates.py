@@ -18,7 +18,7 @@ def run(args):
     for object_id in ('bottle', 'toaster', 'duck', 'bowl'):
         obj = load_object(object_id)
         for method in METHODS:
-            params = CandidateParams(method=method)
+            params = CandidateParams(sampler='thesis', method=method)
             count, runs, start = 0, 0, time.perf_counter()
             while time.perf_counter() - start < budget or runs == 0:
                 count += len(generate_candidates(obj, hand, params, seed=runs))

@@ -27,6 +27,7 @@
     max_candidates: 200
     max_candidates_limit: 2000          # cap: requests above it are refused
     publish: true
+    sampler: table                      # table (hands above the table, pre-grasps sized to the object) or thesis
     table_clearance: 0.01               # m: with an object pose, drop hands reaching below the table
 /**/metric_evaluator:
   ros__parameters:
@@ -39,6 +40,7 @@
 /**/grasp_ranker:
   ros__parameters:
     in_process: false
+    sampler: table                      # in-process mode only (the generator's own parameter otherwise)
     reachable_only: true               # only grasps the executor's arm can carry out at the object pose
     max_candidates: 200
     max_candidates_limit: 2000

@@ -1,16 +1,19 @@
 """candidate_generator: service generate_candidates; publishes candidates (names relative to the
 node's namespace, /graspq by default).
 
-Candidates are approach rays on the object mesh (thesis 3.4), hand poses in the object frame
-(frame_id ``object``). Requests are checked first (names under the file policy, seed, cap,
-object pose in the fixed frame and the workspace); generation is thread-safe and gives the same
-answer to the same request alone or among concurrent callers.
+Candidates come from the ``sampler`` parameter's sampler: ``table`` (default: hands above the
+table the object rests on, pre-grasps sized to it) or ``thesis`` (approach rays on the object
+mesh, thesis 3.4); hand poses in the object frame (frame_id ``object``). Requests are checked
+first (names under the file policy, seed, cap, object pose in the fixed frame and the
+workspace); generation is thread-safe and gives the same answer to the same request alone or
+among concurrent callers.
 """
 
 from graspq_msgs.msg import GraspCandidateArray
 from graspq_msgs.srv import GenerateCandidates
 from rclpy.callback_groups import ReentrantCallbackGroup
 
+from graspq_core.errors import InputError
 from graspq_core.ranking import GraspPipeline
 from graspq_nodes import conversions as cv
 from graspq_nodes import names, qos
@@ -33,13 +36,20 @@ class CandidateGenerator(GuardedNode):
         self._publish_topic = declare(self, 'publish', True, 'publish each set on candidates',
                                       read_only=True)
         self._clearance = declare(self, 'table_clearance', 0.01,
-                                  'with an object pose: drop candidates whose open hand comes '
-                                  'closer than this (m) to the table under the object',
+                                  'with an object pose: drop thesis candidates whose open hand '
+                                  'comes closer than this (m) to the table under the object (the '
+                                  "table sampler's are clear of it by construction)",
                                   read_only=True)
+        sampler = declare(self, 'sampler', 'table',
+                          "candidate sampler: 'table' (an object resting on the table) or "
+                          "'thesis' (the thesis's approach rays)", read_only=True)
+        from graspq_core.candidates import SAMPLERS, CandidateParams
+        if sampler not in SAMPLERS:
+            raise InputError(f'sampler must be one of {", ".join(SAMPLERS)}, got {sampler!r}')
         check.count(self._default_max, self._cap, 'max_candidates')
         check.finite(self._clearance, 'table_clearance', 0.0, 1.0)
         self.workspace = check.Workspace.declare(self)
-        self.stage = Stage(self, pipeline or GraspPipeline())
+        self.stage = Stage(self, pipeline or GraspPipeline(CandidateParams(sampler=sampler)))
         self.pipeline = self.stage.pipeline
         self._pub = self.create_publisher(GraspCandidateArray, names.CANDIDATES, qos.LATCHED)
         self.guarded_service(GenerateCandidates, names.GENERATE_CANDIDATES, self._on_generate,

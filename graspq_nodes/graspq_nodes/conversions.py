@@ -85,7 +85,7 @@ def joint_state_msg(names, positions, stamp=None):
 def candidate_to_msg(candidate):
     """candidates.Candidate -> graspq_msgs/GraspCandidate (hand pose in the candidate's frame)."""
     msg = GraspCandidateMsg(id=candidate.id, object_id=candidate.object_id, hand=candidate.hand,
-                            preshape_index=int(candidate.preshape_index))
+                            preshape_index=int(candidate.preshape_index) % 2 ** 32)
     msg.hand_pose = pose_to_msg(candidate.pose)
     msg.preshape = joint_state_msg(list(candidate.preshape), list(candidate.preshape.values()))
     a = candidate.approach or {}
@@ -98,6 +98,7 @@ def candidate_to_msg(candidate):
     msg.alpha = float(a.get('alpha', 0.0))
     msg.standoff = float(a.get('standoff', 0.0))
     msg.roll = float(a.get('roll', 0.0))
+    msg.support_margin = float(a.get('support_margin', 0.0) or 0.0)
     return msg
 
 
@@ -111,10 +112,13 @@ def candidate_from_msg(msg):
     preshape = dict(zip(msg.preshape.name, (float(v) for v in msg.preshape.position)))
     approach = {'surface_point': vec(msg.surface_point), 'surface_normal': vec(msg.surface_normal),
                 'direction': vec(msg.approach_direction), 'alpha': msg.alpha,
-                'standoff': msg.standoff, 'roll': msg.roll}
+                'standoff': msg.standoff, 'roll': msg.roll,
+                'support_margin': msg.support_margin}
+    index = int(msg.preshape_index)
     return Candidate(id=msg.id, object_id=msg.object_id, hand=msg.hand,
                      pose=pose_from_msg(msg.hand_pose, default_frame='object'),
-                     preshape=preshape, preshape_index=int(msg.preshape_index), approach=approach)
+                     preshape=preshape, preshape_index=index if index < 2 ** 31 else -1,
+                     approach=approach)
 
 
 # --- contacts and metrics -----------------------------------------------------------------------

@@ -34,6 +34,7 @@ from graspq_nodes import names, qos
 from graspq_nodes import validation as check
 from graspq_nodes.guard import Cancelled, GuardedNode
 from graspq_nodes.markers import grasp_markers
+from graspq_nodes.metric_evaluator import BLOCK
 from graspq_nodes.policy import check_name
 from graspq_nodes.spin import declare, run
 
@@ -90,7 +91,13 @@ class GraspRanker(GuardedNode):
         from graspq_nodes.stage import Stage
         # objects and hands under the node's file policy: the context and the arm's checks need
         # them in both modes
-        self.stage = Stage(self, GraspPipeline())
+        sampler = declare(self, 'sampler', 'table',
+                          "in-process mode: candidate sampler, 'table' or 'thesis'",
+                          read_only=True)
+        from graspq_core.candidates import SAMPLERS, CandidateParams
+        if sampler not in SAMPLERS:
+            raise InputError(f'sampler must be one of {", ".join(SAMPLERS)}, got {sampler!r}')
+        self.stage = Stage(self, GraspPipeline(CandidateParams(sampler=sampler)))
         self.pipeline = self.stage.pipeline
         if self._in_process:
             from graspq_nodes.success_predictor import load_allowed
@@ -210,22 +217,44 @@ class GraspRanker(GuardedNode):
             raise StageError(f'{srv}: {response.message}')
         return response
 
-    def _rank_services(self, request, object_pose, n_candidates, seed, work, context_of):
+    def _reachable_first(self, request, candidates, object_pose, work, dropped, to_candidate):
+        """The candidates the arm reaches at the object pose (checked before closing, so the
+        closings go to grasps the executor can carry out); the others counted in ``dropped``."""
+        if not (self._reachable_only and candidates):
+            return list(candidates)
+        keys = self.stage.object(request.object_id)[0], self.stage.hand(request.hand)[0]
+        kept = []
+        for start in range(0, len(candidates), BLOCK):
+            work.check()
+            block = list(candidates[start:start + BLOCK])
+            ok, counts = self.pipeline.reachable(*keys, [to_candidate(c) for c in block],
+                                                 object_pose)
+            ids = {c.id for c in ok}
+            kept += [c for c in block if c.id in ids]
+            dropped.update(counts)
+        return kept
+
+    def _rank_services(self, request, object_pose, n_candidates, seed, work, context_of,
+                       dropped):
         """(list of (evaluation msg, prediction msg) by predicted success, n_cand, n_eval)."""
         gen = self._call('generate', GenerateCandidates.Request(
             object_id=request.object_id, hand=request.hand,
             object_pose=cv.pose_to_msg(object_pose), quiet=True,
             max_candidates=n_candidates, seed=seed), work)
-        candidates = gen.candidates.candidates
-        if not candidates:
+        generated = gen.candidates.candidates
+        if not generated:
             return [], 0, 0
+        candidates = self._reachable_first(request, generated, object_pose, work, dropped,
+                                           cv.candidate_from_msg)
+        if not candidates:
+            return [], len(generated), 0
         context = context_of()   # after the generator accepted the object and hand
         ev = self._call('evaluate', EvaluateGrasps.Request(
             object_id=request.object_id, candidates=candidates,
             object_pose=cv.pose_to_msg(object_pose)), work)
         closed = [e for e in ev.evaluations if e.closure_status == GraspEvaluation.CLOSURE_OK]
         if not closed:
-            return [], len(candidates), 0
+            return [], len(generated), 0
         pr = self._call('predict', PredictGrasps.Request(
             evaluations=closed, object_mass=context['object_mass'],
             object_volume=context['object_volume'],
@@ -234,17 +263,19 @@ class GraspRanker(GuardedNode):
         if len(pr.predictions) != len(closed):
             raise StageError('the predictor answered another number of predictions')
         pairs = sorted(zip(closed, pr.predictions), key=lambda ep: -ep[1].success_probability)
-        return pairs, len(candidates), len(closed)
+        return pairs, len(generated), len(closed)
 
     # --- the same stages in this process ----------------------------------------------------------
-    def _rank_in_process(self, request, object_pose, n_candidates, seed, work, context_of):
+    def _rank_in_process(self, request, object_pose, n_candidates, seed, work, context_of,
+                         dropped):
         """The steps of GraspPipeline.rank, with the request's bounds checked between blocks."""
-        from graspq_nodes.metric_evaluator import BLOCK
         from graspq_nodes.success_predictor import predict_rows
         object_key, _ = self.stage.object(request.object_id)
         hand_key, _ = self.stage.hand(request.hand)
-        candidates = self.pipeline.generate(object_key, hand_key, n_candidates, seed,
-                                            object_pose)
+        generated = self.pipeline.generate(object_key, hand_key, n_candidates, seed,
+                                           object_pose)
+        candidates = self._reachable_first(request, generated, object_pose, work, dropped,
+                                           lambda c: c)
         resting = self.pipeline.resting_pose_of(object_key, object_pose)
         context = context_of()
         closures = []
@@ -264,7 +295,7 @@ class GraspRanker(GuardedNode):
             c, r = usable[i]
             pairs.append((cv.evaluation_to_msg(cv.candidate_to_msg(c), r, stamp),
                           cv.prediction_to_msg(c.id, predictions[i], self.model_id)))
-        return pairs, len(candidates), len(usable)
+        return pairs, len(generated), len(usable)
 
     def _on_rank(self, request, response, work):
         if request.max_grasps == 0:
@@ -285,9 +316,11 @@ class GraspRanker(GuardedNode):
             return ranking_context(self.stage.object(request.object_id)[1], object_pose)
 
         rank = self._rank_in_process if self._in_process else self._rank_services
-        pairs, n_cand, n_eval = rank(request, object_pose, n_candidates, seed, work, context_of)
+        dropped: Counter = Counter()
+        pairs, n_cand, n_eval = rank(request, object_pose, n_candidates, seed, work, context_of,
+                                     dropped)
         stamp = self.get_clock().now().to_msg()
-        kept, poses, dropped = [], [], Counter()
+        kept, poses = [], []
         keys = None
         if self._reachable_only and pairs:
             keys = self.stage.object(request.object_id)[0], self.stage.hand(request.hand)[0]

@@ -167,8 +167,9 @@ def candidate(msg, what='candidate', hand=None):
     finite(msg.alpha, f'{where}: alpha', -MAX_ANGLE, MAX_ANGLE)
     finite(msg.roll, f'{where}: roll', -MAX_ANGLE, MAX_ANGLE)
     finite(msg.standoff, f'{where}: standoff', 0.0, MAX_HAND_DISTANCE)
-    if msg.preshape_index < 0 or msg.preshape_index > 1000:
+    if 1000 < msg.preshape_index < 2 ** 32 - 1:   # 2^32 - 1: -1, a preshape of its own
         raise InputError(f'{where}: preshape_index out of range')
+    finite(msg.support_margin, f'{where}: support_margin', 0.0, 0.1)
     return cv.candidate_from_msg(msg)
 
 

@@ -22,7 +22,7 @@ from graspq_core.errors import InputError
 
 COLUMNS = (['candidate_id', 'object_id', 'hand', 'orientation_id', 'status', 'n_contacts',
             'pose_x', 'pose_y', 'pose_z', 'pose_qx', 'pose_qy', 'pose_qz', 'pose_qw',
-            'preshape_index', 'alpha', 'standoff', 'roll']
+            'preshape_index', 'preshape', 'alpha', 'standoff', 'roll']
            + list(METRIC_NAMES) + [f'{m}_n' for m in METRIC_NAMES]
            + ['force_closure', 'contacts', 'joint_positions'])
 
@@ -47,6 +47,8 @@ def candidate_row(candidate, result):
            'status': result.status,
            'n_contacts': len(grasp.contacts) if grasp is not None else 0,
            'preshape_index': candidate.preshape_index,
+           'preshape': json.dumps({k: round(float(v), 9) for k, v in candidate.preshape.items()},
+                                  separators=(',', ':')),
            'alpha': _num(approach.get('alpha', math.nan)),
            'standoff': _num(approach.get('standoff', math.nan)),
            'roll': _num(approach.get('roll', math.nan))}
@@ -128,7 +130,7 @@ def generate_table(object_spec, hand_name, out_dir, max_candidates=1000, seed=0,
     seed : int
     jobs : int or None, worker processes (default: all cores); 1 runs in this process
     engine, address : the engine (:func:`graspq_core.engine.make_engine`; default local)
-    params : CandidateParams or None (Table 4.2 defaults with ``max_candidates``)
+    params : CandidateParams or None (the table sampler's defaults with ``max_candidates``)
     progress : bool, tqdm bar on stderr
     chunk_size : int, candidates per task
     orientation_id : int, the stable pose the object rests in (0: the most probable)
@@ -139,7 +141,7 @@ def generate_table(object_spec, hand_name, out_dir, max_candidates=1000, seed=0,
     no_contact, with_contact, force_closure, elapsed_s, engine (per-worker closures/h and
     overhead, :meth:`graspq_core.engine.stats.TaskLog.summary`)
     """
-    from graspq_core.candidates import CandidateParams, generate_candidates
+    from graspq_core.candidates import CandidateParams, generate_candidates, resting_on
     from graspq_core.hands import load_hand
     from graspq_core.objects import load_object
 
@@ -147,6 +149,8 @@ def generate_table(object_spec, hand_name, out_dir, max_candidates=1000, seed=0,
     obj = load_object(**object_spec)
     hand = load_hand(hand_name)
     params = params or CandidateParams(max_candidates=max_candidates)
+    if params.sampler == 'table':   # candidates for the object resting in this pose
+        params = resting_on(params, obj, orientation_id)
     candidates = generate_candidates(obj, hand, params, seed=seed)
     os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(str(out_dir), table_name(orientation_id))

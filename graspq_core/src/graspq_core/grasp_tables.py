@@ -37,12 +37,12 @@ from graspq_core.engine import as_choice, default_jobs, make_engine
 from graspq_core.errors import InputError
 
 #: Bump when the file layout changes.
-FORMAT = 2
+FORMAT = 3
 #: Fewer missing candidates than this are closed in the calling process (a pool costs ~1 s).
 PARALLEL_MIN = 24
 #: Candidates per pool task.
 CHUNK = 8
-_CODE = ('closure', 'simulation', 'hands', 'metrics', 'candidates.py', 'objects/collision.py')
+_CODE = ('closure', 'simulation', 'hands', 'metrics', 'candidates', 'objects/collision.py')
 _TABLES = BoundedCache(16)          # key -> GraspTable
 _ENGINES = BoundedCache(2, on_evict=lambda engine: engine.close())
 _LOCK = threading.Lock()
@@ -272,6 +272,9 @@ def build(obj, hand, params, seed=0, jobs=None, engine=None, orientation_ids=(0,
 
 # --- file layout -------------------------------------------------------------------------------
 _INFO_ARRAYS = ('targets', 'forces', 'driving')
+#: approach fields besides the thesis's: numbers (0 when absent) and labels ('' when absent)
+APPROACH_EXTRA = ('support_margin', 'clearance')
+APPROACH_LABELS = ('kind', 'spread')
 
 
 def _json_info(info):
@@ -287,6 +290,11 @@ def _pack(candidates, results):
     a['ids'] = np.array([c.id for c in candidates], dtype=str)
     a['object_id'] = np.array(candidates[0].object_id if candidates else '')
     a['preshape_index'] = np.array([c.preshape_index for c in candidates], dtype=int)
+    # every candidate's own preshape: the table sampler's are not among the hand's preshapes
+    joints = sorted({name for c in candidates for name in c.preshape})
+    a['preshape_joints'] = np.array(joints, dtype=str)
+    a['preshape_values'] = np.array([[c.preshape.get(j, np.nan) for j in joints]
+                                     for c in candidates], dtype=float).reshape(n, len(joints))
     a['pose'] = np.array([np.r_[c.pose.position, c.pose.quaternion] for c in candidates],
                          dtype=float).reshape(n, 7)
     for name in ('ray_origin', 'surface_point', 'surface_normal', 'direction'):
@@ -294,6 +302,12 @@ def _pack(candidates, results):
                                          dtype=float).reshape(n, 3)
     for name in ('alpha', 'standoff', 'roll'):
         a[f'approach_{name}'] = np.array([c.approach[name] for c in candidates], dtype=float)
+    for name in APPROACH_EXTRA:
+        a[f'approach_{name}'] = np.array([float(c.approach.get(name, 0.0) or 0.0)
+                                          for c in candidates], dtype=float)
+    for name in APPROACH_LABELS:
+        a[f'approach_{name}'] = np.array([str(c.approach.get(name, '')) for c in candidates],
+                                         dtype=str).reshape(n)
     index = {c.id: i for i, c in enumerate(candidates)}
     posed = [(index[cid], o, r) for (cid, o), r in sorted(results.items()) if cid in index]
     a['closed'] = np.array([i for i, _, _ in posed], dtype=int)
@@ -345,19 +359,22 @@ def _unpack(a, obj, hand):
     from graspq_core.types import Contact, Grasp, Joint, Pose
     if int(a['format']) != FORMAT:
         raise ValueError('table format')
-    preshapes = list(hand.preshapes or [{}])
     object_id = str(a['object_id'])
+    joints = a['preshape_joints'].tolist()
     candidates = []
     for i, cid in enumerate(a['ids'].tolist()):
         p = int(a['preshape_index'][i])
         approach = {name: a[f'approach_{name}'][i].copy()
                     for name in ('ray_origin', 'surface_point', 'surface_normal', 'direction')}
         approach.update({name: float(a[f'approach_{name}'][i])
-                         for name in ('alpha', 'standoff', 'roll')})
+                         for name in ('alpha', 'standoff', 'roll') + APPROACH_EXTRA})
+        approach.update({name: str(a[f'approach_{name}'][i]) for name in APPROACH_LABELS})
+        preshape = {j: float(v) for j, v in zip(joints, a['preshape_values'][i])
+                    if not np.isnan(v)}
         candidates.append(Candidate(
             id=cid, object_id=object_id, hand=hand.name,
             pose=Pose(a['pose'][i, :3].copy(), a['pose'][i, 3:].copy(), 'object'),
-            preshape=dict(preshapes[p]), preshape_index=p, approach=approach))
+            preshape=preshape, preshape_index=p, approach=approach))
     grasps = {}
     names = tuple(a['joint_names'].tolist())
     jn_names, jn_types = a['jn_names'].tolist(), a['jn_types'].tolist()

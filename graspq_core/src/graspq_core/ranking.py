@@ -121,7 +121,8 @@ class GraspPipeline:
         object_pose : types.Pose or None, the object's pose in a frame whose z is up (world,
             base_link) with the object resting on a support (table) at its lowest point; when
             given, candidates whose open hand would reach below the support + ``clearance`` (m)
-            are dropped.
+            are dropped (the table sampler's own ``support_margin`` instead: its hands are
+            that far above the support by construction, so none should be).
         """
         from graspq_core.candidates import generate_candidates
         seed = _count(seed, 'seed', 2 ** 63 - 1)
@@ -137,6 +138,8 @@ class GraspPipeline:
             candidates = generate_candidates(obj, model, params, seed=int(seed))
         if object_pose is None:
             return candidates, 0
+        if params.sampler == 'table':
+            clearance = min(float(clearance), float(params.support_margin))
         keep = self.clear_of_support(obj, model, candidates, object_pose, clearance)
         return [c for c, k in zip(candidates, keep) if k], len(candidates) - sum(keep)
 
@@ -172,21 +175,19 @@ class GraspPipeline:
         return keep  # the closure world restores its resting state before the next closing
 
     def params_for(self, object_id, max_candidates=0, orientation_id=None):
-        """The generator's settings: :attr:`candidate_params` (Table 4.2 by default) with the
-        candidate cap, and, for an object resting in stable pose ``orientation_id``, only the
-        approaches from above or level (``CandidateParams.up``: the table's normal in the object
-        frame of that pose). The cap then counts candidates a hand can come from: without it,
-        75-97 % of the built-in objects' candidates approached from under the table."""
-        from dataclasses import asdict
+        """The generator's settings: :attr:`candidate_params` (the table sampler's defaults) with
+        the candidate cap, and, for an object resting in stable pose ``orientation_id``, the
+        support's normal in the object frame of that pose (``CandidateParams.up``): the table
+        sampler builds its hands above that support; the thesis sampler keeps only approaches
+        from above or level (without it, 75-97 % of the built-in objects' thesis candidates
+        approached from under the table)."""
+        from dataclasses import replace as with_fields
 
-        from graspq_core.candidates import CandidateParams
-        fields = asdict(self.candidate_params or CandidateParams())
+        from graspq_core.candidates import CandidateParams, resting_on
+        params = self.candidate_params or CandidateParams()
         if max_candidates:
-            fields['max_candidates'] = int(max_candidates)
-        if orientation_id is not None and fields.get('up') is None:
-            rest = self.object(object_id).stable_poses()[int(orientation_id)][0]
-            fields['up'] = tuple(np.round(rest[:3, :3].T @ np.array([0.0, 0.0, 1.0]), 9))
-        return CandidateParams(**fields)
+            params = with_fields(params, max_candidates=int(max_candidates))
+        return resting_on(params, self.object(object_id), orientation_id)
 
     def table(self, object_id, hand, max_candidates=0, seed=0, orientation_id=None):
         """The :class:`~graspq_core.grasp_tables.GraspTable` of an object, hand and candidate
@@ -276,6 +277,26 @@ class GraspPipeline:
         return self._checkers.borrow((object_id, variant, model.name),
                                      lambda: ReachabilityChecker(obj, model))
 
+    def reachable(self, object_id: str, hand: str, candidates: Sequence['Candidate'],
+                  object_pose: Pose) -> tuple[list['Candidate'], Counter]:
+        """The candidates whose pose the executor's arm reaches at ``object_pose`` (world frame of
+        the executor; the checks of :meth:`reachability`), and the others counted by reason: the
+        ranking checks them before closing, so that the closings go to grasps the arm can carry
+        out (the closed-from pose is checked again after the closing)."""
+        kept: list[Candidate] = []
+        dropped: Counter = Counter()
+        if not candidates:
+            return kept, dropped
+        world = object_pose.matrix()
+        with self.reachability(object_id, hand) as checker:
+            for c in candidates:
+                reason = checker.check(c, world).reason
+                if reason == 'ok':
+                    kept.append(c)
+                else:
+                    dropped[reason] += 1
+        return kept, dropped
+
     def rank(self, object_id: str, hand: str, predictor: 'GraspSuccessPredictor', max_grasps: int,
              min_success_probability: float = 0.0, max_candidates: int = 0, seed: int = 0,
              object_pose: Pose | None = None, object_mass: float | None = None,
@@ -321,6 +342,10 @@ class GraspPipeline:
                                                   object_pose)
         dropped = Counter({'below_support': below} if below else {})
         orientation_id = self.resting_pose_of(object_id, object_pose)
+        n_candidates = len(candidates)
+        if object_pose is not None and reachable_only:
+            candidates, refused = self.reachable(object_id, hand, candidates, object_pose)
+            dropped.update(refused)
         closures = self.closures(object_id, hand, candidates, max_candidates, seed,
                                  orientation_id,
                                  None if object_pose is None else orientation_id)
@@ -355,8 +380,7 @@ class GraspPipeline:
                     unreachable += 1
                     continue
             ranked.append(RankedGrasp(len(ranked) + 1, c, r, predictions[i], reach))
-        return Ranking(ranked, len(candidates), len(usable) - unreachable, dict(dropped),
-                       context)
+        return Ranking(ranked, n_candidates, len(usable) - unreachable, dict(dropped), context)
 
 
 def executable(candidate, closure):

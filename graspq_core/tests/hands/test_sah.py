@@ -76,7 +76,8 @@ def test_sah_closes_on_a_can_with_its_fingers():
     sphere = make_object(trimesh.creation.cylinder(radius=0.035, height=0.12, sections=32),
                          density=500.0, id='test_can')
     hand = load_hand('sah')
-    cands = generate_candidates(sphere, hand, CandidateParams(max_candidates=48), seed=0)
+    cands = generate_candidates(
+        sphere, hand, CandidateParams(sampler='thesis', max_candidates=48), seed=0)
     links, best = set(), 0
     for cand in cands:
         result = close_candidate(sphere, hand, cand)   # the sphere resting on the table

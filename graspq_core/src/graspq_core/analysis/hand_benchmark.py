@@ -199,7 +199,7 @@ def benchmark_hands(hands, objects, out_dir, candidates=100, seed=0, jobs=None, 
     objects = [s['name'] for s in specs]
     loaded = {s['name']: load_object(**s) for s in specs}
     out = Path(out_dir)
-    params = CandidateParams(max_candidates=int(candidates))
+    params = CandidateParams(sampler='thesis', max_candidates=int(candidates))
     count_rows, grasp_parts, runs, seconds = [], [], [], {}
     for hand in models:
         start = time.perf_counter()

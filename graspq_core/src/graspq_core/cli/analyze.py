@@ -80,7 +80,7 @@ def _sensitivity(args):
     ranges, medians, source = _thresholds(args)
     obj = object_options.load(args)
     hand = load_hand(args.hand)
-    candidates = generate_candidates(obj, hand, CandidateParams(
+    candidates = generate_candidates(obj, hand, CandidateParams(sampler='thesis',
         max_candidates=max(args.candidates, args.references)), seed=args.seed)
     if not candidates:
         raise InputError(f'no candidate for {args.hand} on {args.object}')

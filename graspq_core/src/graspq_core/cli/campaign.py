@@ -3,7 +3,8 @@
 import json
 import sys
 
-from graspq_core.cli.object_options import add_object_arguments, mass_options, object_names
+from graspq_core.cli.object_options import (add_object_arguments, add_sampler_argument,
+                                            mass_options, object_names)
 from graspq_core.engine import add_engine_arguments, engine_choice
 from graspq_core.errors import InputError
 
@@ -27,7 +28,7 @@ def _run(args):
                             record_stream=args.stream, mass=given.get('mass'),
                             density=given.get('density'),
                             progress=not args.json or sys.stderr.isatty(),
-                            engine=engine_choice(args))
+                            engine=engine_choice(args), sampler=args.sampler)
     if args.json:
         print(json.dumps(summary, default=float))
     else:
@@ -54,6 +55,7 @@ def register(subparsers):
     p.add_argument('--orientations', type=int, default=2, help='gravity vectors per candidate')
     p.add_argument('--weights', default='light,heavy', help='object variants')
     p.add_argument('--generate', type=int, default=200, help='candidates generated per run')
+    add_sampler_argument(p)
     p.add_argument('--select', choices=('random', 'best', 'stratified'), default='stratified')
     p.add_argument('--tries', default='3-5', help='valid tries per cluster, MIN-MAX')
     p.add_argument('--seed', type=int, default=0)

@@ -3,7 +3,7 @@
 import json
 import sys
 
-from graspq_core.cli.object_options import add_object_arguments, object_spec
+from graspq_core.cli.object_options import add_object_arguments, add_sampler_argument, object_spec
 from graspq_core.engine import add_engine_arguments, engine_choice, summary_line
 from graspq_core.errors import InputError
 
@@ -28,6 +28,7 @@ def _execute(args):
         raise InputError('--set takes a JSON object, e.g. {"friction": {"hand_object": 0.8}}')
     campaign = CampaignSpec(object_spec=spec, hand=args.hand, top=args.top or 5,
                             candidates_path=args.candidates, generate=args.generate,
+                            sampler=args.sampler,
                             selection=args.select, model=args.model,
                             orientations=args.orientations,
                             orientation_ids=ids,
@@ -64,6 +65,7 @@ def register(subparsers):
                     'candidate, orientation and weight with the thesis protocol, and write the '
                     'tries to tries.csv and a rosbag2 bag.')
     add_object_arguments(p)
+    add_sampler_argument(p)
     p.add_argument('--hand', required=True, help='hand name or folder')
     p.add_argument('--top', type=int, help='candidates to execute (default 5)')
     p.add_argument('--candidates', metavar='TABLE',

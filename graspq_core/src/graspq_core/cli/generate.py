@@ -3,14 +3,14 @@
 import json
 import os
 
-from graspq_core.cli.object_options import add_object_arguments, object_spec
+from graspq_core.cli.object_options import add_object_arguments, add_sampler_argument, object_spec
 from graspq_core.engine import add_engine_arguments, engine_choice
 from graspq_core.errors import InputError
 
 
 def _params(args):
     from graspq_core.candidates import CandidateParams
-    return CandidateParams(max_candidates=args.max, method=args.method)
+    return CandidateParams(sampler=args.sampler, max_candidates=args.max, method=args.method)
 
 
 def _generate(args):
@@ -62,10 +62,12 @@ def _render(args):
 
 def _common(p):
     add_object_arguments(p, variant=True)
+    add_sampler_argument(p)
     p.add_argument('--hand', required=True, help='hand name (graspq hands list) or folder')
     p.add_argument('--max', type=int, default=1000, help='candidate cap (default 1000)')
     p.add_argument('--seed', type=int, default=0)
-    p.add_argument('--method', choices=('rays', 'random'), default='rays')
+    p.add_argument('--method', choices=('rays', 'random'), default='rays',
+                   help='the thesis sampler: approach rays or random surface points')
     p.add_argument('--json', action='store_true', help='print one JSON summary on stdout')
 
 

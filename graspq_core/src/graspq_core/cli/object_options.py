@@ -34,6 +34,14 @@ def add_object_arguments(parser, many=False, required=True, variant=False, repea
                             help="a built-in's weight (default light)")
 
 
+def add_sampler_argument(parser):
+    """Add ``--sampler table|thesis`` (default table) to an argparse parser."""
+    from graspq_core.candidates import SAMPLERS
+    parser.add_argument('--sampler', choices=SAMPLERS, default='table',
+                        help='candidate sampler: table (an object resting on the table; '
+                             "default) or thesis (the thesis's approach rays, for its analyses)")
+
+
 def mass_options(args):
     """dict of the given ``mass`` / ``density`` (kg, kg/m^3), checked: finite, positive, not
     both."""

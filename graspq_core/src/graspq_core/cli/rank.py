@@ -33,7 +33,8 @@ def _rank(args):
     if args.candidates < 1:
         raise InputError(f'--candidates must be at least 1, got {args.candidates}')
     predictor = load_model(args.model) if args.model else load_default_predictor()
-    pipeline = GraspPipeline()
+    from graspq_core.candidates import CandidateParams
+    pipeline = GraspPipeline(CandidateParams(sampler=args.sampler))
     object_options.into_pipeline(pipeline, args)   # its mass from --mass / --density or the library
     if args.pose:
         pose = _pose(args.pose)
@@ -88,6 +89,7 @@ def register(subparsers):
                     'object pose, predict their success and print the best: the pipeline of '
                     'the RankGrasps service, in this process.')
     object_options.add_object_arguments(p)
+    object_options.add_sampler_argument(p)
     p.add_argument('--hand', required=True, help='hand name or folder')
     p.add_argument('--pose', help='object pose in the world frame, x,y,z,qx,qy,qz,qw (default: '
                                   "stable pose --orientation resting on the executor's table)")

@@ -16,7 +16,8 @@ def _build(args):
         raise InputError(f'--candidates must be at least 1, got {args.candidates}')
     if args.jobs is not None and args.jobs < 1:
         raise InputError(f'--jobs must be at least 1, got {args.jobs}')
-    pipeline = GraspPipeline()
+    from graspq_core.candidates import CandidateParams
+    pipeline = GraspPipeline(CandidateParams(sampler=args.sampler))
     rows = []
     for object_id in args.object:
         obj = object_options.load(args, object_id)
@@ -51,6 +52,7 @@ def register(subparsers):
                                    'them all (all cores), so that later RankGrasps calls with '
                                    'the same --candidates and --seed only filter and predict.')
     object_options.add_object_arguments(b, repeat=True)
+    object_options.add_sampler_argument(b)
     b.add_argument('--hand', action='append', required=True, help='hand name (repeatable)')
     b.add_argument('--candidates', type=int, default=200,
                    help='candidates per table (RankGrasps max_candidates; default 200)')

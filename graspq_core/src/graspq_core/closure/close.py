@@ -146,18 +146,21 @@ def _palm_inside(obj, hand, grasp_in_object):
     return bool(mesh.contains(palm[None, :])[0])
 
 
-def approach_to_contact(world, grasp, standoff, settings):
+def approach_to_contact(world, grasp, standoff, settings, support_margin=0.0):
     """Move the hand along its +z axis until it touches the object, then back off.
 
     The hand starts ``settings.retreat`` behind ``grasp`` and advances by conservative steps (the
     current clearance, which no translation can undercut), as OpenRAVE's grasper does with fixed
-    steps; then it backs off by ``standoff``. Only the object counts: the table is checked at the
-    end pose (:func:`close_candidate`).
+    steps; then it backs off by ``standoff``. With ``support_margin`` 0 only the object stops it
+    and the table is checked at the end pose (:func:`close_candidate`); with a positive margin it
+    also stops ``support_margin`` from the table, as a hand coming down stops short of the table
+    (GraspIt's approachToContact stops at any contact).
 
     Parameters
     ----------
     world : World; grasp : (4, 4) float, world <- hand base at the candidate pose
     standoff : float, m
+    support_margin : float, m
 
     Returns
     -------
@@ -171,22 +174,32 @@ def approach_to_contact(world, grasp, standoff, settings):
         at[:3, 3] = grasp[:3, 3] + t * axis
         world.place_hand(at)
 
-    t = -settings.retreat
-    place(t)
     # pybullet returns every triangle within the horizon, so keep it short: far-away queries
     # then find nothing and cost little
     horizon = 0.02
-    clearance = signed_distance(world.client, world.hand_body, world.object_body, horizon)
-    if clearance < 0:
+
+    def gaps():
+        """(to the object, to the table less the margin), m"""
+        to_object = signed_distance(world.client, world.hand_body, world.object_body, horizon)
+        if support_margin <= 0:
+            return to_object, horizon
+        to_table = signed_distance(world.client, world.hand_body, world.table,
+                                   horizon + support_margin) - support_margin
+        return to_object, to_table
+
+    t = -settings.retreat
+    place(t)
+    to_object, to_table = gaps()
+    if to_object < 0 or to_table < 0:
         return None
     touch = 5e-4
-    while clearance > touch:
-        t += max(clearance - touch / 2, touch / 2)
+    while min(to_object, to_table) > touch:
+        t += max(min(to_object, to_table) - touch / 2, touch / 2)
         if t > settings.retreat:
             return None
         place(t)
-        clearance = signed_distance(world.client, world.hand_body, world.object_body, horizon)
-    if clearance < -settings.penetration_tol:
+        to_object, to_table = gaps()
+    if to_object < -settings.penetration_tol or to_table < -settings.penetration_tol:
         t -= touch
     place(t - standoff)
     return at.copy()
@@ -230,8 +243,9 @@ def close_candidate(obj: 'ObjectModel', hand: 'HandModel | str', candidate: 'Can
     q0 = mh.reset(mh.configuration(candidate.preshape))
     grasp = rest @ pose.matrix()
     if settings.approach == 'contact':
-        standoff = float((getattr(candidate, 'approach', None) or {}).get('standoff', 0.0))
-        grasp = approach_to_contact(world, grasp, standoff, settings)
+        approach = getattr(candidate, 'approach', None) or {}
+        grasp = approach_to_contact(world, grasp, float(approach.get('standoff', 0.0)), settings,
+                                    float(approach.get('support_margin', 0.0) or 0.0))
         if grasp is None:
             world.park_robot()
             return ClosureResult('in_collision', None, None, 0,

@@ -58,6 +58,7 @@ class CampaignSpec:
     top : int, candidates to select
     candidates_path : str or None, a ``candidates.csv``; None generates ``generate`` candidates
     generate : int, candidates to generate when no table is given
+    sampler : 'table' | 'thesis', the candidate sampler (:mod:`graspq_core.candidates`)
     selection : 'best' | 'random' | 'stratified' | 'predicted'
     model : str or None, model directory for ``predicted`` (None: the shipped model)
     orientations : int, the most probable stable poses to try
@@ -78,6 +79,7 @@ class CampaignSpec:
     top: int = 5
     candidates_path: str | None = None
     generate: int = 200
+    sampler: str = 'table'
     selection: str = 'best'
     model: str | None = None
     orientations: int = 1
@@ -132,6 +134,24 @@ def closure_statuses(path):
     return dict(Counter(row.get('status', '') for row in read_table(path)))
 
 
+def _preshape(row, hand, index, path):
+    # the row's own preshape (every table sampler candidate has one), else the hand's by index
+    text = row.get('preshape') or ''
+    if text:
+        try:
+            values = json.loads(text)
+        except ValueError:
+            raise InputError(f'{path}: candidate {row["candidate_id"]} has a malformed '
+                             'preshape') from None
+        if isinstance(values, dict) and all(isinstance(v, (int, float)) for v in values.values()):
+            return {str(k): float(v) for k, v in values.items()}
+        raise InputError(f'{path}: candidate {row["candidate_id"]} has a malformed preshape')
+    if not 0 <= index < len(hand.preshapes):
+        raise InputError(f'{path}: candidate {row["candidate_id"]} has preshape {index}, '
+                         f'hand {hand.name} has {len(hand.preshapes)}')
+    return dict(hand.preshapes[index])
+
+
 def candidates_from_table(path, hand):
     """Candidates (status ok) and their metrics from a ``candidates.csv``.
 
@@ -151,13 +171,11 @@ def candidates_from_table(path, hand):
         if row['status'] != 'ok':
             continue
         index = int(row['preshape_index'])
-        if not 0 <= index < len(hand.preshapes):
-            raise InputError(f'{path}: candidate {row["candidate_id"]} has preshape {index}, '
-                             f'hand {hand.name} has {len(hand.preshapes)}')
+        preshape = _preshape(row, hand, index, path)
         pose = Pose(np.array([_float(row[f'pose_{k}']) for k in 'xyz']),
                     np.array([_float(row[f'pose_q{k}']) for k in 'xyzw']), 'object')
         cand = Candidate(row['candidate_id'], row.get('object_id', ''), hand.name, pose,
-                         dict(hand.preshapes[index]), index)
+                         preshape, index)
         # the resting pose the row was closed in rides on the candidate (not one of its fields)
         cand.orientation_id = int(_float(row.get('orientation_id', 0)) or 0)  # type: ignore[attr-defined]
         out.append((cand, {m: _float(row.get(m)) for m in METRIC_NAMES},
@@ -281,6 +299,7 @@ def _candidate_entries(spec, hand, orientations):
     A given table (``candidates_path``) holds the closures of one pose: only that pose is tried.
     """
     from graspq_core.candidate_table import generate_table
+    from graspq_core.candidates import CandidateParams
     if spec.candidates_path:
         rows = candidates_from_table(spec.candidates_path, hand)
         poses = {c.orientation_id for c, _, _ in rows} or {0}
@@ -292,8 +311,9 @@ def _candidate_entries(spec, hand, orientations):
     for o in orientations:
         path = generate_table(dict(spec.object_spec), spec.hand, spec.table_dir,
                               max_candidates=spec.generate, seed=spec.seed, jobs=spec.jobs,
-                              engine=spec.engine, address=spec.address,
-                              orientation_id=o)['path']
+                              engine=spec.engine, address=spec.address, orientation_id=o,
+                              params=CandidateParams(sampler=spec.sampler,
+                                                     max_candidates=spec.generate))['path']
         entries[o] = candidates_from_table(path, hand)
         statuses.update(closure_statuses(path))
     return entries, statuses

@@ -13,7 +13,8 @@ from graspq_core.errors import InputError
 
 def run_campaigns(objects, hands, out, per_object=8, orientations=2, variants=('light', 'heavy'),
                   generate=200, selection='stratified', rule=None, seed=0, jobs=None,
-                  record_stream=False, mass=None, density=None, progress=True, engine=None):
+                  record_stream=False, mass=None, density=None, progress=True, engine=None,
+                  sampler='table'):
     """Execute candidates of every object with every hand; returns a summary dict.
 
     Parameters
@@ -43,7 +44,7 @@ def run_campaigns(objects, hands, out, per_object=8, orientations=2, variants=('
             name = f'{os.path.splitext(os.path.basename(object_id))[0]}__{hand}'
             run_dir = os.path.join(out, 'runs', name)
             summary = run_campaign(CampaignSpec(
-                object_spec=spec, hand=hand, top=per_object, generate=generate,
+                object_spec=spec, hand=hand, top=per_object, generate=generate, sampler=sampler,
                 selection=selection, orientations=orientations, variants=tuple(variants),
                 rule=rule or StopRule(), seed=seed, bag=os.path.join(run_dir, 'bag'),
                 out_dir=run_dir, jobs=jobs, engine=engine, record_stream=record_stream),

@@ -124,7 +124,7 @@ def volume_max(hand, n_objects=12, per_object=40, seed=0, progress=False):
     bar = tqdm(total=n_objects * per_object, file=sys.stderr, disable=not progress,
                desc=f'volume_max {hand.name}')
     for k, obj in enumerate(objects):
-        params = CandidateParams(max_candidates=per_object, method='random')
+        params = CandidateParams(sampler='thesis', max_candidates=per_object, method='random')
         for cand in generate_candidates(obj, hand, params, seed=seed + k):
             r = close_candidate(obj, hand, cand)
             closures += 1

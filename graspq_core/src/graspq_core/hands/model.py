@@ -370,7 +370,7 @@ def _check_description(d, where):
     if 'friction' in d and not (_finite_number(d['friction']) and 0 <= d['friction'] <= 10):
         fail('friction must be a number in [0, 10]')
     for key in ('closing', 'fingers', 'constants', 'mimic', 'open', 'parameters',
-                'parameter_values'):
+                'parameter_values', 'pregrasp'):
         if key in d and d[key] is not None and not isinstance(d[key], dict):
             fail(f'{key} must be a mapping')
     if 'preshapes' in d:

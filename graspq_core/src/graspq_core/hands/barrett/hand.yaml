@@ -30,6 +30,19 @@ open:                      # fully opened hand (fingers straight out) used for a
   f1_dist_joint: 0.0
   f2_dist_joint: 0.0
   f3_dist_joint: 0.0
+pregrasp:                  # the table sampler's pre-grasp shapes (candidates/pregrasp.py)
+  flexion:                 # rad per rad of flexion: the distal joints at 1/3, the breakaway coupling
+    f1_med_joint: 1.0
+    f2_med_joint: 1.0
+    f3_med_joint: 1.0
+    f1_dist_joint: 0.333333
+    f2_dist_joint: 0.333333
+    f3_dist_joint: 0.333333
+  flexion_range: [0.0, 1.55]   # fingers straight out (29 cm between the tips) to tips meeting
+  spreads:                 # GraspIt's Barrett preshapes (grasp_preshape.h): 0, 60 and 90 degrees
+    opposed: {joints: {f1_spread: 0.0}, axis: [0, 1, 0], sides: [[f1, f2], [f3]]}
+    circle: {joints: {f1_spread: 1.047198}, axis: [0, 1, 0], sides: [[f1, f2], [f3]]}
+    T: {joints: {f1_spread: 1.570796}, axis: [1, 0, 0], sides: [[f1], [f2]]}
 closing:
   rule: breakaway
   speed: 2.4               # proximal rad/s (about 1 s open -> closed)

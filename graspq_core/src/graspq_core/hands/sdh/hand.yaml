@@ -29,6 +29,20 @@ open:                      # fully opened hand (fingers flat in the palm plane) 
   f1_dist_joint: 0.0
   f2_dist_joint: 0.0
   thumb_dist_joint: 0.0
+pregrasp:                  # the table sampler's pre-grasp shapes (candidates/pregrasp.py)
+  flexion:                 # the proximal joints open the hand, the distal ones curl in as it narrows
+    f1_prox_joint: 1.0
+    f2_prox_joint: 1.0
+    thumb_prox_joint: 1.0
+    f1_dist_joint: 1.0
+    f2_dist_joint: 1.0
+    thumb_dist_joint: 1.0
+  flexion_widest: {f1_dist_joint: 0.0, f2_dist_joint: 0.0, thumb_dist_joint: 0.0}  # straight
+  flexion_range: [-1.308997, 0.2]   # the widest SDH preset opening (-75 deg) to tips crossing
+  spreads:                 # the SDH's grips: parallel (0), centrical (60 deg), fingers opposed (90)
+    opposed: {joints: {knuckle_joint: 0.0}, axis: [1, 0, 0], sides: [[thumb], [f1, f2]]}
+    circle: {joints: {knuckle_joint: 1.047198}, axis: [1, 0, 0], sides: [[thumb], [f1, f2]]}
+    T: {joints: {knuckle_joint: 1.570796}, axis: [0, 1, 0], sides: [[f2], [f1]]}
 closing:
   rule: independent
   speed: 1.75              # rad/s (SDH grip maximum 100 deg/s)

@@ -13,6 +13,12 @@ from graspq_core.candidates import (CandidateParams, box_rays, cast_rays, genera
 from graspq_core.errors import InputError
 from graspq_core.objects import load_object, make_object
 
+
+def Thesis(**fields):
+    """The thesis sampler's settings."""
+    return CandidateParams(sampler='thesis', **fields)
+
+
 HAND = SimpleNamespace(name='stand_in', palm_offset=0.04,
                        preshapes=[{'spread': 0.0}, {'spread': np.pi / 4}])
 
@@ -52,7 +58,7 @@ def test_first_hit_is_nearest_surface():
 
 
 def test_full_product_count_without_cap(cube):
-    params = CandidateParams(alpha_max=0.0, max_candidates=None)
+    params = Thesis(alpha_max=0.0, max_candidates=None)
     cands = generate_candidates(cube, HAND, params, seed=0)
     assert len(cands) == 486 * 1 * 2 * 5 * 2
     assert len({c.id for c in cands}) == len(cands)
@@ -61,9 +67,9 @@ def test_full_product_count_without_cap(cube):
 
 def test_same_seed_same_candidates_and_different_seed_differs():
     obj = load_object('bottle')
-    a = generate_candidates(obj, HAND, seed=3)
-    b = generate_candidates(obj, HAND, seed=3)
-    c = generate_candidates(obj, HAND, seed=4)
+    a = generate_candidates(obj, HAND, Thesis(), seed=3)
+    b = generate_candidates(obj, HAND, Thesis(), seed=3)
+    c = generate_candidates(obj, HAND, Thesis(), seed=4)
     assert len(a) == len(b) == 1000
     assert [x.id for x in a] == [x.id for x in b]
     assert np.allclose([x.pose.position for x in a], [x.pose.position for x in b])
@@ -71,14 +77,14 @@ def test_same_seed_same_candidates_and_different_seed_differs():
     suffixes = lambda cands: {x.id.split('-')[1] for x in cands}  # noqa: E731
     assert suffixes(a) != suffixes(c)
     # The light and heavy bottle share one mesh and one candidate set.
-    heavy = generate_candidates(load_object('bottle', 'heavy'), HAND, seed=3)
+    heavy = generate_candidates(load_object('bottle', 'heavy'), HAND, Thesis(), seed=3)
     assert [x.id for x in heavy] == [x.id for x in a]
 
 
 @pytest.mark.parametrize('method', ['rays', 'random'])
 def test_candidate_geometry(method):
     obj = load_object('duck')
-    params = CandidateParams(method=method, max_candidates=300)
+    params = Thesis(method=method, max_candidates=300)
     cands = generate_candidates(obj, HAND, params, seed=1)
     assert len(cands) == 300
     point = np.array([c.approach['surface_point'] for c in cands])
@@ -105,7 +111,7 @@ def test_candidate_geometry(method):
 
 
 def test_rolls_turn_the_hand_about_the_approach_axis(cube):
-    params = CandidateParams(alpha_max=0.0, max_candidates=None, standoffs=(0.01,),
+    params = Thesis(alpha_max=0.0, max_candidates=None, standoffs=(0.01,),
                              rolls=(0.0, np.pi / 2))
     cands = generate_candidates(cube, SimpleNamespace(name='h', palm_offset=0.0, preshapes=[]),
                                 params)
@@ -119,7 +125,7 @@ def test_rolls_turn_the_hand_about_the_approach_axis(cube):
 def test_random_sampling_avoids_hidden_faces():
     # The camera's lens sits on the housing's front face: the disc under it is inside the solid.
     camera = load_object('camera')
-    cands = generate_candidates(camera, HAND, CandidateParams(method='random',
+    cands = generate_candidates(camera, HAND, Thesis(method='random',
                                                               max_candidates=400), seed=2)
     points = np.array([c.approach['surface_point'] for c in cands])
     front = camera.bounds[0, 1] + 0.075  # housing depth 7.5 cm from the back
@@ -133,11 +139,11 @@ def test_bad_parameters_are_rejected(cube):
     for bad in [dict(delta=0.0), dict(alpha_max=2.0), dict(standoffs=()), dict(method='grid'),
                 dict(max_candidates=0), dict(n_directions=0)]:
         with pytest.raises(InputError):
-            generate_candidates(cube, HAND, CandidateParams(**bad))
+            generate_candidates(cube, HAND, Thesis(**bad))
 
 
 def test_as_row_gives_the_candidate_table_columns(cube):
-    cand = generate_candidates(cube, HAND, CandidateParams(max_candidates=5), seed=0)[0]
+    cand = generate_candidates(cube, HAND, Thesis(max_candidates=5), seed=0)[0]
     row = cand.as_row()
     assert row['candidate_id'] == cand.id and row['hand'] == 'stand_in'
     assert [row[k] for k in ('pose_x', 'pose_y', 'pose_z')] == list(cand.pose.position)
@@ -148,11 +154,11 @@ def test_as_row_gives_the_candidate_table_columns(cube):
 
 @pytest.mark.parametrize('method', ['rays', 'random'])
 def test_up_keeps_only_approaches_from_above_or_level(cube, method):
-    free = generate_candidates(cube, HAND, CandidateParams(method=method, max_candidates=None
-                                                           if method == 'rays' else 400), seed=1)
+    cap = None if method == 'rays' else 400
+    free = generate_candidates(cube, HAND, Thesis(method=method, max_candidates=cap), seed=1)
     up = np.array([0.0, 0.6, 0.8])   # the support's normal, tilted in the object frame
-    above = generate_candidates(cube, HAND, CandidateParams(
-        method=method, max_candidates=None if method == 'rays' else 400, up=tuple(up)), seed=1)
+    above = generate_candidates(cube, HAND, Thesis(method=method, max_candidates=cap,
+                                                   up=tuple(up)), seed=1)
     rise = np.array([c.approach['direction'] @ up for c in above])
     assert len(above) and (rise <= 0.2 + 1e-12).all()
     # exactly the unrestricted candidates that satisfy the rule (the full product of rays)
@@ -160,4 +166,4 @@ def test_up_keeps_only_approaches_from_above_or_level(cube, method):
         assert len(above) == sum(c.approach['direction'] @ up <= 0.2 for c in free)
     assert above[0].id.split('-')[0] != free[0].id.split('-')[0]   # other settings, other ids
     with pytest.raises(InputError, match='up'):
-        CandidateParams(up=(0.0, 0.0, 0.0)).validate()
+        Thesis(up=(0.0, 0.0, 0.0)).validate()
