@@ -81,7 +81,9 @@ def test_reachable_only_keeps_grasps_the_executor_can_start(pipeline, predictor)
     loose = pipeline.rank_detailed('bottle', 'barrett', predictor, 100, max_candidates=80, seed=4,
                                    object_pose=pose, reachable_only=False)
     unreachable = sum(full.dropped.get(k, 0) for k in ('ik_failed', 'table_collision'))
-    assert unreachable > 0 and full.n_evaluated + unreachable == loose.n_evaluated
+    # reachability is checked before the closing too: what the arm cannot start is not closed
+    assert unreachable > 0 and full.n_evaluated < loose.n_evaluated
+    assert {g.candidate.id for g in full.ranked} <= {g.candidate.id for g in loose.ranked}
     assert sum(v for k, v in full.dropped.items() if k != 'below_support') \
         + full.n_evaluated == full.n_candidates
     for g in full.ranked:

@@ -52,3 +52,7 @@ def group_id(candidate_id):
 def try_id(cluster, try_index):
     """The id of try ``try_index`` of cluster ``cluster``."""
     return f'{cluster}/t{int(try_index)}'
+
+#: the candidate samplers (graspq_core.candidates): ``table`` (an object resting on a support, the
+#: default) and ``thesis`` (the thesis's approach rays, section 3.4)
+SAMPLERS = ('table', 'thesis')

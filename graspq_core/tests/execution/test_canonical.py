@@ -23,7 +23,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from graspq_core.candidates import generate_candidates
+from graspq_core.candidates import CandidateParams, generate_candidates
 from graspq_core.closure import close_candidate
 from graspq_core.execution.arm import ArmKinematics
 from graspq_core.execution.handmade import side_candidate, upright_orientation
@@ -197,7 +197,7 @@ def test_force_closure_above_the_median_holds_a_light_object_in_its_resting_pose
     static = World.create(obj, model, arm=False)
     world = World.create(obj, model, NOISE_FREE)
     kin = ArmKinematics(world.urdf_path, world.cfg.arm)
-    pool = generate_candidates(obj, model, seed=1)
+    pool = generate_candidates(obj, model, CandidateParams(sampler='thesis'), seed=1)
     scored = []
     try:
         poses = _distinct_poses(obj)

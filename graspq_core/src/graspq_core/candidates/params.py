@@ -5,14 +5,12 @@ from typing import Any
 
 import numpy as np
 
+from graspq_core.constants import SAMPLERS
 from graspq_core.errors import InputError
 from graspq_core.types import Pose
 
 #: how the thesis sampler draws its approaches
 METHODS = ('rays', 'random')
-#: the candidate samplers: ``table`` (an object resting on a support; :mod:`.table`) and
-#: ``thesis`` (approach rays, thesis 3.4; :mod:`.thesis`)
-SAMPLERS = ('table', 'thesis')
 #: m, the thesis's standoffs theta (Table 4.2)
 THESIS_STANDOFFS = (0.01, 0.02)
 #: m, the table sampler's back-offs after the approach touched: palm on the object, and 1 cm off

@@ -39,14 +39,16 @@ def _generate(args):
 
 
 def _render(args):
-    from graspq_core.candidates import generate_candidates
+    from graspq_core.candidates import generate_candidates, resting_on
     from graspq_core.closure import close_candidate
     from graspq_core.hands import load_hand
     from graspq_core.objects import load_object
     from graspq_core.render import render_grasp
     obj = load_object(**object_spec(args))
     hand = load_hand(args.hand)
-    cands = {c.id: c for c in generate_candidates(obj, hand, _params(args), seed=args.seed)}
+    # the candidates graspq generate closes: for the table sampler, those of resting pose 0
+    params = resting_on(_params(args), obj, 0) if args.sampler == 'table' else _params(args)
+    cands = {c.id: c for c in generate_candidates(obj, hand, params, seed=args.seed)}
     if args.candidate not in cands:
         raise InputError(f'no candidate {args.candidate!r} for {obj.id} x {hand.name} with seed '
                          f'{args.seed} and --max {args.max} (see the table of graspq generate)')

@@ -8,6 +8,7 @@ here, before any work, so a bad one gets one line and exit status 2 from every c
 
 import math
 
+from graspq_core.constants import SAMPLERS
 from graspq_core.errors import InputError
 
 
@@ -36,7 +37,6 @@ def add_object_arguments(parser, many=False, required=True, variant=False, repea
 
 def add_sampler_argument(parser):
     """Add ``--sampler table|thesis`` (default table) to an argparse parser."""
-    from graspq_core.candidates import SAMPLERS
     parser.add_argument('--sampler', choices=SAMPLERS, default='table',
                         help='candidate sampler: table (an object resting on the table; '
                              "default) or thesis (the thesis's approach rays, for its analyses)")
