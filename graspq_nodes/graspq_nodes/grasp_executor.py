@@ -37,6 +37,7 @@ from rclpy.time import Time
 
 from graspq_core.constants import GRASP_CLASSES, PROTOCOL_STEPS, SCORES
 from graspq_core.errors import GraspqError, InputError
+from graspq_core.simulation.mount import ARM_JOINTS
 from graspq_nodes import conversions as cv
 from graspq_nodes import names, qos
 from graspq_nodes import validation as check
@@ -96,6 +97,18 @@ class GraspExecutor(GuardedNode):
         self._verdict_for = None   # try id waiting for a verdict
         self._verdict_said = None
         self._robot = None        # RosRobot of the current scene (ros backend)
+        tf_rate = declare(self, 'tf_rate_hz', 30.0,
+                          "sim backend: rate of the simulated robot's moving frames on /tf "
+                          '(robot_state_publisher style, from the URDF and the simulated joints), '
+                          'Hz; 0 = none. With a robot its driver publishes them', **ro)
+        frame_prefix = declare(self, 'frame_prefix', '', 'prepended to the URDF link names on '
+                               '/tf', **ro)
+        if not 0 <= tf_rate <= 1000:
+            raise InputError(f'tf_rate_hz must be in [0, 1000], got {tf_rate}')
+        self._tf = None
+        self._tf_period = 1.0 / tf_rate if tf_rate > 0 else None
+        self._joints = None       # {joint name: position} sampled in the stepping thread
+        self._next_sample = 0.0
         if not 0 < rate <= 1000 or not 0 < self._pose_timeout <= 60:
             raise InputError('publish_rate_hz must be in (0, 1000] and pose_timeout in (0, 60]')
         if not 0 <= self._orientation <= 100 or not 0 <= self._seed <= check.MAX_SEED:
@@ -120,6 +133,10 @@ class GraspExecutor(GuardedNode):
                                   qos.LATCHED, callback_group=topics)
         if self._backend == 'sim':   # with a robot, its driver publishes what it knows
             self.guarded_timer(1.0 / rate, self._publish_truth, callback_group=topics)
+            if self._tf_period is not None:
+                from graspq_nodes.tf_publishing import RobotTfPublisher
+                self._tf = RobotTfPublisher(self, 'world', frame_prefix)
+                self.guarded_timer(self._tf_period, self._publish_tf, callback_group=topics)
         # Build the default scene now so the ground-truth pose (hence the tracked pose the ranker
         # plans with) is the real resting pose from the start.
         self._world(self._default_object, self._default_hand, 'light')
@@ -159,6 +176,30 @@ class GraspExecutor(GuardedNode):
             now = self.get_clock().now()
             self._truth_pub.publish(cv.pose_to_msg(self._truth, now.to_msg()))
             return now.nanoseconds
+
+    # --- tf of the simulated robot ---------------------------------------------------------------
+    def _sample_joints(self, world):
+        """The world's step listener: the joints, read in the stepping thread (a pybullet client
+        is not thread-safe), at most at the tf rate of wall time."""
+        now = time.monotonic()
+        if now < self._next_sample:
+            return
+        self._next_sample = now + self._tf_period
+        names = list(ARM_JOINTS) + list(world.mhand.names)
+        self._joints = dict(zip(names, [*world.arm_positions(), *world.mhand.positions()]))
+
+    def _publish_tf(self):
+        """The simulated robot's moving frames, stamped now: sampled by the running try, or read
+        here while no goal steps the world."""
+        if self._sim_lock.acquire(blocking=False):
+            try:
+                if self._sim is not None:
+                    self._next_sample = 0.0
+                    self._sample_joints(self._sim[1])
+            finally:
+                self._sim_lock.release()
+        if self._joints is not None:
+            self._tf.publish(self._joints, self.get_clock().now().to_msg())
 
     def _estimate_pose(self, true_pose):
         """Step 2: publish the ground truth, wait for a tracked pose of the object as it is now:
@@ -245,6 +286,10 @@ class GraspExecutor(GuardedNode):
             except BaseException:
                 world.close()
                 raise
+            if self._tf is not None:
+                world.step_listener = lambda world=world: self._sample_joints(world)
+                self._tf.set_robot(world.urdf_path)
+                self._joints = None
             old, self._sim, self._truth = self._sim, sim, truth
             old_robot, self._robot = self._robot, robot
             if old_robot is not None:

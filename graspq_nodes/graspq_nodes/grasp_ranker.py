@@ -9,7 +9,9 @@ object frame from the object pose) and, with ``reachable_only`` (default), hands
 the executor's arm can carry out at the object pose (graspq_core's ReachabilityChecker: IK of
 the pre-grasp, grasp and lifted poses, robot clear of the table, checked in predicted order);
 its message counts what it dropped by reason. The ranked grasps are published as markers on
-ranked_grasps/markers, coloured by predicted success.
+ranked_grasps/markers, coloured by predicted success, with the object's mesh: in the tracker's
+tf frame of the object (``object_frame``) when ranked at the tracked pose, so RViz and Foxglove
+draw them on the object wherever tf puts it; in the request's frame when it gave a pose.
 
 A stage that does not answer within ``stage_timeout``, disappears from the graph while it works on
 a request (its node stopped or was restarted) or answers an error gives the caller
@@ -78,6 +80,10 @@ class GraspRanker(GuardedNode):
                                        'hand out only grasps the executor can carry out at the '
                                        'object pose (world frame of the executor)',
                                        read_only=True)
+        self._object_frame = declare(self, 'object_frame', 'object',
+                                     "the tracker's tf frame of the object: markers of grasps "
+                                     'ranked at the tracked pose are drawn in it, so they follow '
+                                     "the object ('' = in the pose's frame)", read_only=True)
         self._latest_pose = None
         self._pose_lock = threading.Lock()
         group = ReentrantCallbackGroup()
@@ -277,7 +283,7 @@ class GraspRanker(GuardedNode):
         rank = self._rank_in_process if self._in_process else self._rank_services
         pairs, n_cand, n_eval = rank(request, object_pose, n_candidates, seed, work, context_of)
         stamp = self.get_clock().now().to_msg()
-        kept, poses, dropped = [], [], Counter()
+        kept, poses, object_poses, dropped = [], [], [], Counter()
         keys = None
         if self._reachable_only and pairs:
             keys = self.stage.object(request.object_id)[0], self.stage.hand(request.hand)[0]
@@ -296,22 +302,39 @@ class GraspRanker(GuardedNode):
                 if reach.reason != 'ok':
                     dropped[reach.reason] += 1
                     continue
-            pose = object_pose.compose(cv.pose_from_msg(evaluation.candidate.hand_pose, 'object'))
+            in_object = cv.pose_from_msg(evaluation.candidate.hand_pose, 'object')
             kept.append((evaluation, prediction))
-            poses.append(pose)
+            poses.append(object_pose.compose(in_object))
+            object_poses.append(in_object)
         response.n_candidates, response.n_evaluated = n_cand, n_eval
         for i, ((evaluation, prediction), pose) in enumerate(zip(kept, poses)):
             response.grasps.append(RankedGrasp(rank=i + 1, evaluation=evaluation,
                                                prediction=prediction,
                                                hand_pose=cv.pose_to_msg(pose, stamp)))
-        self._markers.publish(grasp_markers(poses, [p.success_probability for _, p in kept],
-                                            object_pose.frame_id, stamp))
+        self._markers.publish(self._marker_array(request, object_pose, poses, object_poses,
+                                                 [p.success_probability for _, p in kept],
+                                                 stamp))
         response.success = True
         response.message = (f'{len(kept)} grasps ranked of {n_eval} closed '
                             f'({n_cand} candidates)' + ('; dropped: ' + ', '.join(
                                 f'{k} {v}' for k, v in sorted(dropped.items()))
                                 if dropped else ''))
         return response
+
+
+    def _marker_array(self, request, object_pose, poses, object_poses, success, stamp):
+        """The ranked grasps and the object's mesh: in the tracker's object frame when ranked
+        at the tracked pose (they follow the object on /tf), else in the given pose's frame."""
+        from graspq_nodes.markers import object_marker
+        tracked = not request.object_pose.header.frame_id
+        if tracked and self._object_frame:
+            frame, grasp_poses, mesh_pose = self._object_frame, object_poses, None
+        else:
+            frame, grasp_poses, mesh_pose = object_pose.frame_id, poses, object_pose
+        out = grasp_markers(grasp_poses, success, frame, stamp)
+        obj = self.stage.object(request.object_id)[1]
+        out.markers.append(object_marker(obj.mesh, frame, stamp, mesh_pose))
+        return out
 
 
 def main(args=None):

@@ -1,4 +1,6 @@
-"""RViz / Foxglove markers of ranked grasps, coloured by predicted success (red -> green)."""
+"""RViz / Foxglove markers of ranked grasps, coloured by predicted success (red -> green), and of
+the object's mesh. Markers are ``frame_locked``: RViz and Foxglove re-place them with the latest
+transform of their frame, so markers in the tracked object's frame follow the object."""
 
 from geometry_msgs.msg import Point
 import numpy as np
@@ -43,5 +45,31 @@ def grasp_markers(hand_poses, success, frame_id, stamp, approach_length=0.08):
         text.scale.z = 0.015
         for m in (arrow, palm, text):
             m.header.frame_id, m.header.stamp = frame_id, stamp
+            m.frame_locked = True
             out.markers.append(m)
     return out
+
+
+#: Triangles an object marker carries at most (a scan of 80,000 faces is 5.8 MB a message).
+MAX_TRIANGLES = 20_000
+
+
+def object_marker(mesh, frame_id, stamp, pose=None, colour=(0.75, 0.75, 0.8, 1.0)):
+    """Marker (TRIANGLE_LIST, ns 'object') of a trimesh mesh in its own frame, placed at
+    ``pose`` (types.Pose in ``frame_id``; None: the mesh frame is ``frame_id``). Meshes over
+    :data:`MAX_TRIANGLES` faces are drawn with every k-th face, enough to see the object."""
+    marker = Marker(ns='object', id=0, type=Marker.TRIANGLE_LIST, action=Marker.ADD,
+                    color=ColorRGBA(r=colour[0], g=colour[1], b=colour[2], a=colour[3]))
+    marker.header.frame_id, marker.header.stamp = frame_id, stamp
+    marker.frame_locked = True
+    if pose is None:
+        marker.pose.orientation.w = 1.0
+    else:
+        marker.pose = pose_to_msg(pose).pose
+    marker.scale.x = marker.scale.y = marker.scale.z = 1.0
+    faces = np.asarray(mesh.faces)
+    faces = faces[::int(np.ceil(len(faces) / MAX_TRIANGLES))] if len(faces) > MAX_TRIANGLES \
+        else faces
+    corners = np.asarray(mesh.vertices, float)[faces.reshape(-1)]
+    marker.points = [Point(x=float(x), y=float(y), z=float(z)) for x, y, z in corners]
+    return marker

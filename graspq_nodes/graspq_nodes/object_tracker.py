@@ -10,6 +10,10 @@ tracker to object_pose instead. Poses outside the fixed frame or the workspace a
 warning).
 
 QoS: reliable, volatile, keep last 5: compatible with reliable and best-effort subscribers.
+
+tf: every estimate is also the transform ``frame_id`` (``world``) <- ``object_frame``
+(``object``, the frame candidates are expressed in) on ``/tf``, with the estimate's stamp, so
+RViz, Foxglove and the ranker's markers place the object where the tracker sees it.
 """
 
 from geometry_msgs.msg import PoseStamped
@@ -47,6 +51,10 @@ class ObjectTracker(GuardedNode):
         ).validate()
         self._rng = np.random.default_rng(check.seed(
             declare(self, 'seed', 0, 'seed of the noise generator', **ro)))
+        self._object_frame = declare(self, 'object_frame', 'object',
+                                     'tf frame of the tracked object: each estimate is also '
+                                     "published on /tf as frame_id <- object_frame ('' = no "
+                                     '/tf)', **ro)
         truth_topic = declare(self, 'ground_truth_topic', names.OBJECT_POSE_TRUE,
                               'ground-truth pose from the simulation ("" = static pose only)',
                               **ro)
@@ -67,6 +75,12 @@ class ObjectTracker(GuardedNode):
         # timer never pairs a pose with another pose's stamp
         self._truth = None if truth_topic else (static, None)
         self._publisher = self.create_publisher(PoseStamped, names.OBJECT_POSE, qos.POSE)
+        self._tf = None
+        if self._object_frame:
+            from tf2_msgs.msg import TFMessage
+
+            from graspq_nodes.tf_publishing import TF_QOS
+            self._tf = self.create_publisher(TFMessage, '/tf', TF_QOS)
         if truth_topic:
             self.guarded_subscription(PoseStamped, truth_topic, self._on_truth, qos.POSE)
         self.guarded_timer(1.0 / rate, self._publish)
@@ -91,6 +105,12 @@ class ObjectTracker(GuardedNode):
         if stamp is None or (stamp.sec == 0 and stamp.nanosec == 0):
             stamp = self.get_clock().now().to_msg()
         self._publisher.publish(pose_to_msg(estimate, stamp))
+        if self._tf is not None:
+            from tf2_msgs.msg import TFMessage
+
+            from graspq_nodes.tf_publishing import transform_msg
+            self._tf.publish(TFMessage(transforms=[transform_msg(
+                estimate.frame_id, self._object_frame, estimate.matrix(), stamp)]))
 
 
 def main(args=None):

@@ -54,9 +54,13 @@ Parameters: see ``ros2 param describe``; all read-only except ``orientation_id``
 ``publish_joint_states`` (fault injection: while false the driver simulates but publishes no
 joint states). Bad values stop the node at start-up with status 2.
 
-Missing: no ``/tf`` (tf2_msgs is not installed from the wheels), no FollowJointTrajectory action
-(control_msgs is not available either), no controller_manager services, no path or goal
-tolerances (the kinematic arm follows exactly).
+* publishes the robot's frames robot_state_publisher style (:mod:`graspq_nodes.tf_publishing`):
+  the URDF's moving joints on ``/tf`` at ``tf_rate_hz`` of driver time, stamped like the joint
+  state they come from; its fixed joints and ``world`` <- ``lbr_iiwa_link_0`` (identity: the
+  arm stands on the world origin) on ``/tf_static``; the URDF on ``/robot_description``
+  (both latched).
+
+Missing: no controller_manager services.
 """
 
 import threading
@@ -231,6 +235,12 @@ class SimDriver(GuardedNode):
         truth_rate = declare(self, 'truth_rate_hz', 20.0,
                              f'rate of the true object pose on {names.OBJECT_POSE_TRUE}, Hz of '
                              'driver time', **ro)
+        tf_rate = declare(self, 'tf_rate_hz', 30.0,
+                          'rate of the robot\'s moving frames on /tf (robot_state_publisher '
+                          'style, from the URDF and the joint states), Hz of driver time; 0 = '
+                          'no /tf, /tf_static or /robot_description', **ro)
+        frame_prefix = declare(self, 'frame_prefix', '', 'prepended to the URDF link names on '
+                               '/tf (robot_state_publisher\'s parameter)', **ro)
         self._publish_states = declare(self, 'publish_joint_states', True,
                                        'publish joint states (false: fault injection, the '
                                        'simulation goes on silently)')
@@ -239,6 +249,8 @@ class SimDriver(GuardedNode):
         self.policy = check.declare_policy(self)
         if not 0 < rate <= 1000 or not 0 < truth_rate <= 1000:
             raise InputError('control_rate_hz and truth_rate_hz must be in (0, 1000]')
+        if not 0 <= tf_rate <= 1000:
+            raise InputError(f'tf_rate_hz must be in [0, 1000], got {tf_rate}')
         if not 0 < self._rtf <= 100:
             raise InputError(f'real_time_factor must be in (0, 100], got {self._rtf}')
         if variant not in ('light', 'heavy'):
@@ -265,6 +277,15 @@ class SimDriver(GuardedNode):
         self._js_pub = self.create_publisher(JointState, topic['joint_states_topic'], qos.DEFAULT)
         self._clock_pub = self.create_publisher(Clock, topic['clock_topic'], CLOCK_QOS)
         self._truth_pub = self.create_publisher(PoseStamped, names.OBJECT_POSE_TRUE, qos.POSE)
+        # the robot's frames as robot_state_publisher gives them from the URDF and the joint
+        # states: the arm's base link is the world origin (graspq_core.simulation.world)
+        self._tf = None
+        self._tf_period = 1.0 / tf_rate if tf_rate > 0 else None
+        self._next_tf = 0.0
+        if self._tf_period is not None:
+            from graspq_nodes.tf_publishing import RobotTfPublisher
+            self._tf = RobotTfPublisher(self, 'world', frame_prefix)
+            self._tf.set_robot(self.world.urdf_path)
         commands = MutuallyExclusiveCallbackGroup()
         self.guarded_subscription(JointTrajectory, topic['arm_command_topic'], self._on_arm,
                                   qos.DEFAULT, callback_group=commands)
@@ -521,6 +542,11 @@ class SimDriver(GuardedNode):
                     [float(s[0]) for s in hand]
                 states.velocity = [float(v) for v in self._arm_v] + [float(s[1]) for s in hand]
                 states.effort = [0.0] * 7 + [float(s[3]) for s in hand]
+            frames = None
+            if states is not None and self._tf_period is not None \
+                    and w.sim_time + 1e-9 >= self._next_tf:
+                frames = dict(zip(self.joint_names, states.position))
+                self._next_tf = max(self._next_tf + self._tf_period, w.sim_time)
             truth = None
             if w.sim_time + 1e-9 >= self._next_truth:
                 truth = pose_to_msg(_pose(w.object_pose()), stamp)
@@ -535,6 +561,8 @@ class SimDriver(GuardedNode):
         self._clock_pub.publish(Clock(clock=stamp))
         if states is not None:
             self._js_pub.publish(states)
+        if frames is not None:   # the joint state's stamp: tf and joint states agree
+            self._tf.publish(frames, stamp)
         if truth is not None:
             self._truth_pub.publish(truth)
 

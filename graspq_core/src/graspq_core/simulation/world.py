@@ -166,6 +166,9 @@ class World:
     steps: int
     recorder: Any
     record_every: int
+    #: callable() or None, called before every physics step in the stepping thread (the
+    #: executor node reads the joints for /tf there: pybullet clients are not thread-safe)
+    step_listener: Any
     _resting: dict
 
     @classmethod
@@ -191,6 +194,7 @@ class World:
         self.steps = 0
         self.recorder = None
         self.record_every = 24
+        self.step_listener = None
         self._load()
         return self
 
@@ -427,6 +431,9 @@ class World:
         return pose_matrix(position, quaternion) @ np.linalg.inv(self.com_offset)
 
     def _object_forces(self):
+        # runs before every physics step, World.step's and the closing's (MountedHand.pre_step)
+        if self.step_listener is not None:
+            self.step_listener()
         force = self._weight + self.disturbance
         if not force.any():
             return
