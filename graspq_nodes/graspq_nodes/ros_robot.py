@@ -4,11 +4,17 @@
 ros2_control's standard controllers expose, so the ten steps run unchanged on a real robot (or on
 ``sim_driver``, graspq's pybullet world behind the same topics):
 
-* arm: ``trajectory_msgs/JointTrajectory`` on the joint_trajectory_controller's command topic;
-  arrival judged from ``sensor_msgs/JointState`` within ``joint_tolerance`` and the planned
-  duration + ``motion_timeout``;
+* arm: ``control_msgs/action/FollowJointTrajectory`` (the joint_trajectory_controller's action,
+  :mod:`graspq_nodes.trajectory_action`) or ``trajectory_msgs/JointTrajectory`` on its command
+  topic (``trajectory_interface``: ``auto``, the default, takes the action when its server is up
+  at the start of a try, else the topic); arrival judged from ``sensor_msgs/JointState`` within
+  ``joint_tolerance`` and the planned duration + ``motion_timeout``, and, through the action,
+  the controller's own verdict: a rejected, aborted or cancelled goal or a violated goal
+  tolerance ends the try with its reason (``trajectory_rejected``, ``trajectory_aborted``,
+  ``trajectory_cancelled``, ``goal_tolerance_violated``, ``path_tolerance_violated``);
 * hand: ``JointTrajectory`` position targets (``effort`` = the closing rule's torque limit per
-  joint) or ``std_msgs/Float64MultiArray`` for a forward command controller. The closing rule
+  joint), through the hand controller's FollowJointTrajectory action or its topic (as the arm),
+  or ``std_msgs/Float64MultiArray`` for a forward command controller. The closing rule
   is graspq's own (:func:`graspq_core.closure.close_hand`), fed with the measured joint positions
   at the joint-state rate: a joint stops when it lags its target (it is blocked);
 * object: the tracked pose (``object_pose``); the hold is judged from it;
@@ -22,8 +28,7 @@ velocity limits or taking the hand base out of ``hand_workspace_min/max`` are no
 (``motion_refused``); no joint state for ``feedback_timeout`` s, a stale tracked pose, or a
 motion that does not arrive raise :class:`~graspq_core.execution.robot.RobotFault`
 (``robot_timeout``): the protocol stops the arm where it is, opens the hand, and ends the try Not
-valid. Not here: control_msgs' FollowJointTrajectory action (the package is not in the wheels
-this project installs), tf.
+valid.
 """
 
 from dataclasses import dataclass
@@ -93,6 +98,9 @@ class RosRobotSettings:
     velocity_scale : float in (0, 1], share of the URDF velocity limits free-space moves use
         (0.15: 1.5 rad/s on the pybullet iiwa model's 10 rad/s; at 5 rad/s a hand grazing the
         object on the way home threw it 5 m)
+    trajectory_interface : 'auto' (FollowJointTrajectory when the arm's action server is up at
+        the start of a try, else the topics), 'action' or 'topic'
+    arm_action, hand_action : str, the controllers' FollowJointTrajectory actions
     hand_workspace_min, hand_workspace_max : (3,) float, m, world box the hand base stays in
     held_margin : float, m, added to the distance within which a lifted object still counts as
         touching the hand: here the distance is inferred from the tracked pose and the joint
@@ -105,6 +113,9 @@ class RosRobotSettings:
     hand_command_topic: str = '/hand_controller/joint_trajectory'
     hand_forward_topic: str = '/hand_controller/commands'
     hand_command: str = 'trajectory'
+    trajectory_interface: str = 'auto'
+    arm_action: str = '/arm_controller/follow_joint_trajectory'
+    hand_action: str = '/hand_controller/follow_joint_trajectory'
     place_service: str = ''
     feedback_timeout: float = 1.0
     motion_timeout: float = 3.0
@@ -119,6 +130,9 @@ class RosRobotSettings:
         if self.hand_command not in ('trajectory', 'forward'):
             raise InputError(f"hand_command must be 'trajectory' or 'forward', not "
                              f'{self.hand_command!r}')
+        if self.trajectory_interface not in ('auto', 'action', 'topic'):
+            raise InputError(f"trajectory_interface must be 'auto', 'action' or 'topic', not "
+                             f'{self.trajectory_interface!r}')
         if not 0 <= float(self.held_margin) <= 0.05:
             raise InputError(f'held_margin must be in [0, 0.05] m, got {self.held_margin}')
         for name in ('feedback_timeout', 'motion_timeout', 'tracking_timeout', 'joint_tolerance'):
@@ -199,6 +213,17 @@ class RosRobot(Robot):
                                                    10)
         self._place = node.create_client(Trigger, settings.place_service) \
             if settings.place_service else None
+        # FollowJointTrajectory clients; which interface a try uses is decided at its start
+        self._arm_action = self._hand_action = None
+        if settings.trajectory_interface != 'topic':
+            from graspq_nodes.trajectory_action import TrajectoryActionClient
+            self._arm_action = TrajectoryActionClient(node, self._spinner, settings.arm_action,
+                                                      self._notify)
+            if settings.hand_command == 'trajectory':
+                self._hand_action = TrajectoryActionClient(node, self._spinner,
+                                                           settings.hand_action, self._notify)
+        self._arm_goal = self._hand_goal = None      # SentGoal of the last goals sent
+        self._via_action = {'arm': False, 'hand': False}
         self._spin_thread.start()
 
     def _spin(self):
@@ -207,8 +232,48 @@ class RosRobot(Robot):
         except Exception:  # noqa: BLE001 - shut down under it; the protocol sees no feedback
             pass
 
+    def _notify(self):
+        with self._cond:
+            self._cond.notify_all()
+
+    def _choose_interface(self):
+        """At the start of a try: the action of each controller whose server is up
+        (``auto``), required (``action``), or the topics."""
+        mode = self.settings.trajectory_interface
+        if mode == 'topic':
+            return
+        chosen = {}
+        for which, client in (('arm', self._arm_action), ('hand', self._hand_action)):
+            if client is None:
+                chosen[which] = False
+                continue
+            ready = client.ready()
+            if mode == 'action' and not ready:
+                end = time.monotonic() + float(self.settings.feedback_timeout)
+                while not ready and time.monotonic() < end:
+                    time.sleep(0.05)
+                    ready = client.ready()
+                if not ready:
+                    raise RobotFault('robot_timeout', f'{client.name} is not available '
+                                     "(trajectory_interface 'action')")
+            chosen[which] = ready
+        if chosen != self._via_action:
+            self.node.get_logger().info(', '.join(
+                f'{which}: ' + ((self._arm_action if which == 'arm' else self._hand_action).name
+                                if via else 'topic') for which, via in chosen.items()))
+        self._via_action = chosen
+
+    def _goal_fault(self, goal):
+        from graspq_nodes.trajectory_action import fault_of
+        fault = fault_of(goal)
+        if fault is not None:
+            raise RobotFault(*fault)
+
     def close(self):
         """Stop receiving and destroy the robot's node (the executor node lives on)."""
+        for client in (self._arm_action, self._hand_action):
+            if client is not None:
+                client.destroy()
         self._spinner.shutdown()
         self._spin_thread.join(5.0)
         self.node.destroy_node()
@@ -315,6 +380,7 @@ class RosRobot(Robot):
 
     def start_try(self, orientation_id, q_open):
         self._q_open = np.asarray(q_open, float)
+        self._choose_interface()
         # the object may be anywhere (or out of sight) until it is placed
         self.move_joints(np.asarray(self.cfg.arm.initial_joints, float), track=False)
         self.set_hand(q_open)
@@ -449,18 +515,35 @@ class RosRobot(Robot):
                 time_from_start=Duration(seconds=float(t)).to_msg()))
         goal = np.clip(np.asarray(points[-1], float), self.kin.arm_lower, self.kin.arm_upper)
         self._commanded = goal
-        self._arm_pub.publish(msg)
         end = start.t + float(times[-1])
         deadline = end + float(self.settings.motion_timeout)
         tol = float(self.settings.joint_tolerance)
+        sent = None
+        if self._via_action['arm']:
+            # the controller judges arrival by the same tolerance, by the planned end +
+            # motion_timeout; its verdict may take a joint-state period or two to come back
+            sent = self._arm_action.send(
+                msg, what, goal_tolerance=dict.fromkeys(self.arm_names, tol),
+                goal_time_tolerance=float(self.settings.motion_timeout))
+            self._arm_goal = sent
+            deadline += float(self.settings.feedback_timeout)
+        else:
+            self._arm_pub.publish(msg)
+
+        def there(s):
+            if sent is not None:
+                self._goal_fault(sent)
+                if sent.status != 'succeeded':
+                    return False
+            return s.t >= end and bool(np.all(np.abs(s.arm - goal) <= tol))
+
         if watch is None:
-            arrived = self._await(lambda s: s.t >= end and np.all(np.abs(s.arm - goal) <= tol),
-                                  deadline, what)
+            arrived = self._await(there, deadline, what)
         else:
             i = 0
             while True:
                 arrived = self._await(lambda s, c=self._count: s.count > c, deadline, what)
-                if arrived.t >= end and np.all(np.abs(arrived.arm - goal) <= tol):
+                if there(arrived):
                     break
                 watch(4 * i)   # the steps call their checks on every 4th index
                 i += 1
@@ -523,7 +606,10 @@ class RosRobot(Robot):
                 msg.points.append(JointTrajectoryPoint(
                     positions=[float(v) for v in sample.arm],
                     time_from_start=Duration(seconds=MIN_MOVE).to_msg()))
-                self._arm_pub.publish(msg)
+                if self._via_action['arm']:   # preempts the goal that failed or timed out
+                    self._arm_goal = self._arm_action.send(msg, 'the stop')
+                else:
+                    self._arm_pub.publish(msg)
                 self._commanded = sample.arm.copy()
             q_open = self._q_open if self._q_open is not None else self.shadow.mhand.lower
             self._command_hand(q_open, np.full(len(q_open), 4.0 * self.shadow.mhand.hold_torque))
@@ -546,7 +632,17 @@ class RosRobot(Robot):
         msg = JointTrajectory(joint_names=names)
         msg.points.append(JointTrajectoryPoint(positions=[float(v) for v in targets],
                                                effort=[float(f) for f in forces]))
-        self._hand_pub.publish(msg)
+        if self._via_action['hand']:
+            # each command preempts the last, as the closing rule's topic commands replace
+            # theirs; only the latest goal's end matters
+            self._hand_goal = self._hand_action.send(msg, 'the hand command')
+        else:
+            self._hand_pub.publish(msg)
+
+    def _hand_fault(self):
+        """RobotFault when the hand's latest goal was rejected, aborted or cancelled."""
+        if self._via_action['hand']:
+            self._goal_fault(self._hand_goal)
 
     def set_hand(self, q):
         q = np.asarray(q, float)
@@ -555,6 +651,7 @@ class RosRobot(Robot):
         tol = float(self.settings.joint_tolerance)
         # a hand blocked on its way open is not a fault: the try goes on from where it is
         self._await(lambda s: s.t >= end or np.all(np.abs(s.hand - q) <= tol), what='the hand')
+        self._hand_fault()
 
     def close_hand(self, q_open, max_time):
         settings = ClosureSettings.from_config(self.cfg)
@@ -641,6 +738,7 @@ class _RemoteHand:
     def step(self):
         count = self._robot._latest().count
         self._robot._await(lambda s: s.count > count, what='closing')
+        self._robot._hand_fault()
 
     def positions(self):
         return self._robot._latest().hand.copy()
@@ -663,6 +761,11 @@ PARAMETERS = {
     'hand_command': "'trajectory' (JointTrajectory, effort = torque limit) or 'forward' "
                     '(Float64MultiArray of positions)',
     'hand_command_topic': "the hand's JointTrajectory command topic",
+    'trajectory_interface': "'auto' (control_msgs/action/FollowJointTrajectory when the arm's "
+                            "action server is up at the start of a try, else the topics), "
+                            "'action' or 'topic'",
+    'arm_action': "the arm's FollowJointTrajectory action (joint_trajectory_controller's)",
+    'hand_action': "the hand's FollowJointTrajectory action (hand_command 'trajectory')",
     'hand_forward_topic': "the hand's forward command topic",
     'place_service': "std_srvs/Trigger that puts the object in its resting pose before each try "
                      "('' = none: the object rests on the table when the goal arrives)",

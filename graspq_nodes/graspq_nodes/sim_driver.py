@@ -60,6 +60,14 @@ joint states). Bad values stop the node at start-up with status 2.
   arm stands on the world origin) on ``/tf_static``; the URDF on ``/robot_description``
   (both latched).
 
+* serves ``control_msgs/action/FollowJointTrajectory`` on ``arm_action``
+  (``/arm_controller/follow_joint_trajectory``) and ``hand_action``
+  (``/hand_controller/follow_joint_trajectory``) as joint_trajectory_controller does
+  (:mod:`graspq_nodes.trajectory_action`): invalid goals rejected, a new goal preempts the
+  running one, path and goal tolerances checked against the measured joints, cancel stops where
+  it is. ``trajectory_fault`` injects faults into the arm's goals: ``reject``, ``abort``
+  (halfway), ``stall`` (the arm stays put; the goal tolerance is then violated).
+
 Missing: no controller_manager services.
 """
 
@@ -100,6 +108,8 @@ CLOCK_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE,
                        depth=1)
 
 
+#: Values of the trajectory_fault parameter (fault injection for the arm's action).
+TRAJECTORY_FAULTS = ('', 'reject', 'abort', 'stall')
 #: s between control ticks past which the driver says it is late
 LATE_TICK = 0.25
 
@@ -241,6 +251,21 @@ class SimDriver(GuardedNode):
                           'no /tf, /tf_static or /robot_description', **ro)
         frame_prefix = declare(self, 'frame_prefix', '', 'prepended to the URDF link names on '
                                '/tf (robot_state_publisher\'s parameter)', **ro)
+        serve = declare(self, 'follow_joint_trajectory', True,
+                        'serve control_msgs/action/FollowJointTrajectory for the arm and the '
+                        'hand (arm_action, hand_action), as joint_trajectory_controller does',
+                        **ro)
+        actions = {'arm': declare(self, 'arm_action', '/arm_controller/follow_joint_trajectory',
+                                  "the arm's FollowJointTrajectory action", **ro),
+                   'hand': declare(self, 'hand_action',
+                                   '/hand_controller/follow_joint_trajectory',
+                                   "the hand's FollowJointTrajectory action (effort = torque "
+                                   'limits, N m)', **ro)}
+        self._trajectory_fault = declare(self, 'trajectory_fault', '',
+                                         "fault injection for the arm's action (may change at "
+                                         "run time): '' none, 'reject' every goal, 'abort' each "
+                                         "goal halfway, 'stall' (the arm does not move: goal "
+                                         'tolerances are violated)')
         self._publish_states = declare(self, 'publish_joint_states', True,
                                        'publish joint states (false: fault injection, the '
                                        'simulation goes on silently)')
@@ -273,6 +298,7 @@ class SimDriver(GuardedNode):
             self.world.close()
             raise
         self.add_on_set_parameters_callback(self._on_parameters)
+        self._check_fault(self._trajectory_fault)
 
         self._js_pub = self.create_publisher(JointState, topic['joint_states_topic'], qos.DEFAULT)
         self._clock_pub = self.create_publisher(Clock, topic['clock_topic'], CLOCK_QOS)
@@ -295,6 +321,7 @@ class SimDriver(GuardedNode):
                                   self._on_hand_forward, qos.DEFAULT, callback_group=commands)
         self.guarded_service(Trigger, '~/place_object', self._place_object,
                              callback_group=MutuallyExclusiveCallbackGroup())
+        self._servers = self._serve_actions(actions) if serve else None
         # the driver's clock reads the wall time when the loop starts
         self._t0_ns = time.time_ns() - int(round(self.world.sim_time * 1e9))
         # The control loop is a thread of its own, not an rclpy timer: on the multi-threaded
@@ -358,12 +385,38 @@ class SimDriver(GuardedNode):
         self._hand_targets = mh.configuration()
         self._hand_forces = np.full(len(self.hand_names), mh.hold_torque)
         self._hand_motions = []       # _HandMotion
+        self._measured_arm = self._arm_q.copy()   # the joints as the last tick measured them
+        self._measured_hand = self._hand_targets.copy()
         self._hand_dirty = True
         self._placing = None          # {'end': step, 'event': Event, 'pose': matrix}
         self._next_truth = 0.0
         self._put_back(self._orientation)
         w.step(self._settle_steps)
         self._next_truth = w.sim_time
+
+    def _serve_actions(self, actions):
+        """The FollowJointTrajectory servers, on a node of their own spun by 4 threads: a
+        running goal blocks a thread until it ends, and the driver's node has one thread."""
+        import rclpy
+        from rclpy.executors import MultiThreadedExecutor
+
+        from graspq_nodes.trajectory_action import FollowJointTrajectoryServer
+        for key, value in actions.items():
+            _check_topic(f'{key}_action', value)
+        node = rclpy.create_node(f'{self.get_name()}_controllers',
+                                 namespace=self.get_namespace(), context=self.context)
+        executor = MultiThreadedExecutor(num_threads=4, context=self.context)
+        executor.add_node(node)
+        servers = [FollowJointTrajectoryServer(node, name, _SimController(self, which))
+                   for which, name in actions.items()]
+        thread = threading.Thread(target=executor.spin, daemon=True, name='sim_driver_actions')
+        thread.start()
+        return {'node': node, 'executor': executor, 'thread': thread, 'servers': servers}
+
+    def _check_fault(self, value):
+        if value not in TRAJECTORY_FAULTS:
+            raise InputError(f'trajectory_fault must be one of '
+                             f'{", ".join(repr(f) for f in TRAJECTORY_FAULTS)}, not {value!r}')
 
     def _check_orientation(self, value):
         if not isinstance(value, int) or not 0 <= value < self._n_poses:
@@ -377,6 +430,8 @@ class SimDriver(GuardedNode):
                     self._check_orientation(p.value)
                 elif p.name == 'publish_joint_states' and not isinstance(p.value, bool):
                     raise InputError('publish_joint_states must be a bool')
+                elif p.name == 'trajectory_fault':
+                    self._check_fault(p.value)
             except InputError as exc:
                 return SetParametersResult(successful=False, reason=str(exc))
         for p in params:
@@ -384,6 +439,10 @@ class SimDriver(GuardedNode):
                 self._orientation = p.value
             elif p.name == 'publish_joint_states':
                 self._publish_states = p.value
+            elif p.name == 'trajectory_fault':
+                self._trajectory_fault = p.value
+                if p.value:
+                    self.get_logger().warning(f'trajectory_fault: {p.value}')
         return SetParametersResult(successful=True)
 
     # --- time -----------------------------------------------------------------------------------
@@ -402,53 +461,81 @@ class SimDriver(GuardedNode):
     def _on_arm(self, msg):
         try:
             if not msg.points:
-                with self._lock:
-                    self._arm_motion = None
-                    self._arm_v[:] = 0.0
+                self._hold('arm')
                 self.get_logger().info('arm: empty trajectory, holding position')
                 return
-            cols, times, points, _ = parse_trajectory(
-                msg, self._arm_index, self._arm_lower, self._arm_upper, 'arm trajectory',
-                need_all=True)
+            parsed = self._parse('arm', msg)
         except InputError as exc:
             self.get_logger().error(f'rejected: {exc}')
             return
-        q = np.empty_like(points)
-        q[:, cols] = points
-        with self._lock:
-            start = self._start_time(msg.header)
-            if times[0] > 0:   # from where the arm is commanded now
-                times = np.concatenate([[0.0], times])
-                q = np.vstack([self._arm_q, q])
-            self._arm_motion = Segments(start + times, q)
-            self._hold_target = None
+        self._start('arm', parsed, msg.header)
 
     def _on_hand(self, msg):
         try:
             if not msg.points:
                 raise InputError('hand trajectory: no points')
-            mh = self.world.mhand
-            cols, times, points, limits = parse_trajectory(
-                msg, self._hand_index, mh.lower, mh.upper, 'hand trajectory', need_all=False,
-                efforts=True)
+            parsed = self._parse('hand', msg)
         except InputError as exc:
             self.get_logger().error(f'rejected: {exc}')
             return
-        hold = np.full(len(cols), self.world.mhand.hold_torque)
-        efforts = np.array([hold if e is None else e for e in limits])
+        self._start('hand', parsed, msg.header)
+
+    def _parse(self, which, msg):
+        """A trajectory of the arm or hand checked (InputError names the first problem)."""
+        if which == 'arm':
+            return parse_trajectory(msg, self._arm_index, self._arm_lower, self._arm_upper,
+                                    'arm trajectory', need_all=True)
+        mh = self.world.mhand
+        return parse_trajectory(msg, self._hand_index, mh.lower, mh.upper, 'hand trajectory',
+                                need_all=False, efforts=True)
+
+    def _start(self, which, parsed, header):
+        """Follow a checked trajectory from now (or its stamp); returns (columns, Segments of
+        the motion in driver time). A new trajectory replaces the joints' current one."""
+        cols, times, points, limits = parsed
         with self._lock:
+            start = self._start_time(header)
+            if which == 'arm':
+                q = np.empty_like(points)
+                q[:, cols] = points
+                if times[0] > 0:   # from where the arm is commanded now
+                    times = np.concatenate([[0.0], times])
+                    q = np.vstack([self._arm_q, q])
+                motion = Segments(start + times, q)
+                if self._trajectory_fault != 'stall':
+                    self._arm_motion = motion
+                    self._hold_target = None
+                else:   # fault injection: the arm stays where it is, as a blocked arm would
+                    self._arm_motion = None
+                    self._arm_v[:] = 0.0
+                return np.arange(len(self.arm_names)), motion
+            hold = np.full(len(cols), self.world.mhand.hold_torque)
+            efforts = np.array([hold if e is None else e for e in limits])
             self._release_hand_joints(cols)
             if len(times) == 1 and times[0] == 0.0:
                 self._hand_targets[cols] = points[0]
                 self._hand_forces[cols] = efforts[0]
                 self._hand_dirty = True
-                return
-            start = self._start_time(msg.header)
+                return cols, Segments([start], points[:1])
             if times[0] > 0:
                 times = np.concatenate([[0.0], times])
                 points = np.vstack([self._hand_targets[cols], points])
                 efforts = np.vstack([efforts[:1], efforts])
-            self._hand_motions.append(_HandMotion(cols, Segments(start + times, points, efforts)))
+            motion = Segments(start + times, points, efforts)
+            self._hand_motions.append(_HandMotion(cols, motion))
+            return cols, motion
+
+    def _hold(self, which):
+        """Stop the arm or the hand where it is now."""
+        with self._lock:
+            if which == 'arm':
+                self._arm_motion = None
+                self._arm_v[:] = 0.0
+            else:
+                self._hand_motions = []
+                self._hand_targets[:] = np.clip(self._measured_hand, self.world.mhand.lower,
+                                                self.world.mhand.upper)
+                self._hand_dirty = True
 
     def _on_hand_forward(self, msg):
         mh = self.world.mhand
@@ -533,15 +620,17 @@ class SimDriver(GuardedNode):
                 self._advance((w.steps + 1) * w.dt)
                 w.step()
             stamp = self._stamp()
+            hand = pb.getJointStates(w.hand_body, self._hand_ids, physicsClientId=w.client)
+            self._measured_arm = np.asarray(w.arm_positions(), float)
+            self._measured_hand = np.array([h[0] for h in hand], float)
             states = None
             if self._publish_states:
                 states = JointState(name=self.joint_names)
                 states.header.stamp = stamp
-                hand = pb.getJointStates(w.hand_body, self._hand_ids, physicsClientId=w.client)
-                states.position = [float(v) for v in w.arm_positions()] + \
-                    [float(s[0]) for s in hand]
-                states.velocity = [float(v) for v in self._arm_v] + [float(s[1]) for s in hand]
-                states.effort = [0.0] * 7 + [float(s[3]) for s in hand]
+                states.position = [float(v) for v in self._measured_arm] + \
+                    [float(v) for v in self._measured_hand]
+                states.velocity = [float(v) for v in self._arm_v] + [float(h[1]) for h in hand]
+                states.effort = [0.0] * 7 + [float(h[3]) for h in hand]
             frames = None
             if states is not None and self._tf_period is not None \
                     and w.sim_time + 1e-9 >= self._next_tf:
@@ -611,12 +700,59 @@ class SimDriver(GuardedNode):
             loop.join(5.0)
 
     def close(self):
+        servers = getattr(self, '_servers', None)
+        if servers is not None:
+            servers['executor'].shutdown(timeout_sec=1.0)
+            for server in servers['servers']:
+                server.destroy()
+            servers['node'].destroy_node()
+            self._servers = None
         self.stop_control_loop()
         world = getattr(self, 'world', None)
         if world is not None:
             with self._lock:
                 world.close()
             self.world = None
+
+
+class _SimController:
+    """The driver's arm or hand as a FollowJointTrajectory server sees its controller."""
+
+    def __init__(self, driver, which):
+        self._driver, self._which = driver, which
+        self.joint_names = list(driver.arm_names if which == 'arm' else driver.hand_names)
+        self.need_all = which == 'arm'
+
+    def check(self, trajectory):
+        if not trajectory.points:
+            raise InputError(f'{self._which} trajectory: no points')
+        self._driver._parse(self._which, trajectory)
+
+    def start(self, trajectory):
+        parsed = self._driver._parse(self._which, trajectory)
+        return self._driver._start(self._which, parsed, trajectory.header)
+
+    def now(self):
+        return self._driver.world.sim_time
+
+    def positions(self):
+        return (self._driver._measured_arm if self._which == 'arm'
+                else self._driver._measured_hand).copy()
+
+    def hold(self):
+        self._driver._hold(self._which)
+
+    def fault(self):
+        return self._driver._trajectory_fault if self._which == 'arm' else ''
+
+
+def _check_topic(key, value):
+    from rclpy.exceptions import InvalidTopicNameException
+    from rclpy.validate_topic_name import validate_topic_name
+    try:
+        validate_topic_name(value)
+    except InvalidTopicNameException as exc:
+        raise InputError(f'{key}: {value[:60]!r} is not a name ({exc})'.splitlines()[0]) from None
 
 
 def _pose(matrix):

@@ -86,3 +86,40 @@ def test_no_joint_states_is_a_robot_timeout_that_says_what_is_missing(offline_ro
     with pytest.raises(RobotFault, match='no joint states on /joint_states for 0.3 s') as lost:
         offline_robot.wait(0.1)
     assert lost.value.reason == 'robot_timeout'
+
+
+def test_with_no_action_server_auto_takes_the_topics_and_action_refuses(offline_robot):
+    from graspq_core.execution.robot import RobotFault
+    robot = offline_robot
+    assert robot.settings.trajectory_interface == 'auto'
+    robot._choose_interface()
+    assert robot._via_action == {'arm': False, 'hand': False}
+    robot.settings.trajectory_interface = 'action'
+    with pytest.raises(RobotFault, match='/arm_controller/follow_joint_trajectory is not '
+                                         'available') as missing:
+        robot._choose_interface()
+    assert missing.value.reason == 'robot_timeout'
+
+
+def test_each_end_of_a_trajectory_goal_has_its_reason():
+    from control_msgs.action import FollowJointTrajectory
+
+    from graspq_core.execution.protocol import REASONS
+    from graspq_nodes.trajectory_action import fault_of, SentGoal
+    result = FollowJointTrajectory.Result
+
+    def ended(status, code=result.SUCCESSFUL, superseded=False):
+        goal = SentGoal('the move')
+        goal.status, goal.error_code, goal.superseded = status, code, superseded
+        return fault_of(goal)
+
+    assert ended('succeeded') is None and ended('accepted') is None
+    assert ended('rejected')[0] == 'trajectory_rejected'
+    assert ended('canceled')[0] == 'trajectory_cancelled'
+    assert ended('aborted', result.GOAL_TOLERANCE_VIOLATED)[0] == 'goal_tolerance_violated'
+    assert ended('aborted', result.PATH_TOLERANCE_VIOLATED)[0] == 'path_tolerance_violated'
+    assert ended('aborted', result.INVALID_GOAL)[0] == 'trajectory_aborted'
+    assert ended('aborted', superseded=True) is None   # our own newer goal replaced it
+    for reason in ('trajectory_rejected', 'trajectory_cancelled', 'goal_tolerance_violated',
+                   'path_tolerance_violated', 'trajectory_aborted'):
+        assert REASONS[reason][0] == 'UNKNOWN'   # Not valid

@@ -167,7 +167,9 @@ def test_reason_codes_are_documented_with_their_score():
         assert score in ('SUCCESS', 'FAIL', 'UNKNOWN') and meaning
     for code in ('ok', 'ik_failed', 'table_collision', 'collision_on_approach',
                  'object_moved_before_close', 'no_contact_on_close', 'slipped_on_lift',
-                 'dropped_on_hold', 'robot_timeout', 'motion_refused'):
+                 'dropped_on_hold', 'robot_timeout', 'motion_refused', 'trajectory_rejected',
+                 'trajectory_aborted', 'trajectory_cancelled', 'goal_tolerance_violated',
+                 'path_tolerance_violated'):
         assert code in REASONS
 
 

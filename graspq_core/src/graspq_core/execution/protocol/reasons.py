@@ -32,4 +32,17 @@ REASONS = {
     'operator_not_valid': ('UNKNOWN', "the operator's verdict: the try does not count"),
     'motion_refused': ('UNKNOWN', 'a motion was refused: over the joint velocity limits, '
                                   'outside the workspace box, or rejected by the robot'),
+    # the ros backend through control_msgs/action/FollowJointTrajectory: the controller's verdict
+    'trajectory_rejected': ('UNKNOWN', 'the controller rejected the trajectory goal '
+                                       '(FollowJointTrajectory): nothing moved'),
+    'trajectory_aborted': ('UNKNOWN', 'the controller aborted the trajectory goal while it ran '
+                                      '(FollowJointTrajectory, not for a tolerance)'),
+    'trajectory_cancelled': ('UNKNOWN', 'someone else cancelled the trajectory goal on the '
+                                        'controller (FollowJointTrajectory)'),
+    'goal_tolerance_violated': ('UNKNOWN', 'the joints were not within the goal tolerance by '
+                                           "the trajectory's end + goal_time_tolerance "
+                                           '(FollowJointTrajectory GOAL_TOLERANCE_VIOLATED)'),
+    'path_tolerance_violated': ('UNKNOWN', 'the joints left the path tolerance while the '
+                                           'trajectory ran (FollowJointTrajectory '
+                                           'PATH_TOLERANCE_VIOLATED)'),
 }
