@@ -57,9 +57,29 @@ def test_rank_grasps_order_fields_and_markers(suite):
     assert wait_for(lambda: markers, 10)
     m = markers[-1].markers
     assert m[0].action == Marker.DELETEALL
-    assert len(m) == 1 + 3 * len(r.grasps)
-    assert {x.header.frame_id for x in m} == {'world'}
+    assert len(m) == 2 + 3 * len(r.grasps)   # clear, 3 per grasp, the object's mesh
+    assert {x.header.frame_id for x in m} == {'world'}   # the pose given: in its frame
+    assert m[-1].ns == 'object' and m[-1].type == Marker.TRIANGLE_LIST and m[-1].points
+    # ranked at the tracked pose, the markers are in the tracker's object frame (they follow it)
+    markers.clear()
+    tracked = rank(node, max_grasps=2)
+    assert tracked.success, tracked.message
+    assert wait_for(lambda: markers, 10)
+    assert {x.header.frame_id for x in markers[-1].markers} == {'object'}
     node.destroy_subscription(sub)
+    # every id handed out can be drawn by id: the ranker recorded what rebuilds it
+    from graspq_core.candidate_registry import closed_from, lookup
+    for g in r.grasps:
+        item = lookup(g.evaluation.candidate.id)
+        assert item is not None and (item['object_id'], item['hand']) == (OBJECT, HAND)
+        p = g.evaluation.candidate.hand_pose.pose.position
+        assert math.dist(closed_from(item).position, (p.x, p.y, p.z)) < 1e-9
+    first = r.grasps[0].evaluation.candidate.id
+    out = subprocess.run([graspq_exe(), 'render', '--object', OBJECT, '--hand', HAND,
+                          '--candidate', first, '--out', str(suite['tmp'] / 'first.png')],
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0 and "closed from the ranking's pose" in out.stdout, \
+        out.stdout + out.stderr
 
 
 def test_tracked_poses_carry_the_stamp_of_the_ground_truth_they_measured(suite):

@@ -28,6 +28,10 @@ def parse_args():
     p.add_argument('--tries', default='3-5', help='tries per candidate, MIN-MAX')
     p.add_argument('--bag-dir', default=os.path.join(ROOT, 'bags', 'demo'))
     p.add_argument('--seed', type=int, default=7)
+    p.add_argument('--render', default=None, metavar='DIR',
+                   help='where to draw the best ranked grasps side by side '
+                        '(DIR/ranked_<object>_<hand>.png; default: the bag folder; "" = none)')
+    p.add_argument('--render-top', type=int, default=4, help='grasps to draw (default 4)')
     return p.parse_args()
 
 
@@ -88,6 +92,9 @@ def main():
         if not ranked.success:
             raise RuntimeError(f'rank_grasps failed: {ranked.message}')
         print(f'[demo] rank_grasps: {ranked.message} in {time.monotonic() - t0:.1f} s')
+        render_dir = args.bag_dir if args.render is None else args.render
+        if render_dir and ranked.grasps:
+            render(ranked, args, render_dir)
 
         action = ActionClient(node, ExecuteGrasp, '/graspq/execute_grasp')
         if not action.wait_for_server(timeout_sec=60):
@@ -129,6 +136,24 @@ def main():
         print('[demo] suite stopped: ' + ', '.join(f'{n}={c}' for n, c in codes.items()))
     del Parameter
     return status
+
+
+def render(ranked, args, folder):
+    """The best ranked grasps side by side, rebuilt by id from what the ranker recorded."""
+    from graspq_core.errors import GraspqError
+    from graspq_core.render_ranking import render_ranking
+    os.makedirs(folder, exist_ok=True)
+    path = os.path.join(folder, f'ranked_{args.object}_{args.hand}.png')
+    shown = ranked.grasps[:max(args.render_top, 1)]
+    try:
+        render_ranking([(g.rank, g.evaluation.candidate.id, g.prediction.success_probability)
+                        for g in shown], args.object, args.hand, path)
+    except GraspqError as exc:
+        print(f'[demo] no picture of the ranking: {exc}', file=sys.stderr)
+        return
+    print(f'[demo] picture of the {len(shown)} best: {os.path.relpath(path, ROOT)} '
+          f'(one of them alone: graspq render --object {args.object} --hand {args.hand} '
+          f'--candidate {shown[0].evaluation.candidate.id} --out first.png)')
 
 
 def label_name(value):

@@ -206,13 +206,16 @@ class GraspRanker(GuardedNode):
             raise StageError(f'{srv}: {response.message}')
         return response
 
-    def _rank_services(self, request, object_pose, n_candidates, seed, work, context_of):
-        """(list of (evaluation msg, prediction msg) by predicted success, n_cand, n_eval)."""
+    def _rank_services(self, request, object_pose, n_candidates, seed, work, context_of,
+                       originals):
+        """(list of (evaluation msg, prediction msg) by predicted success, n_cand, n_eval);
+        ``originals`` receives the generated candidate messages by id."""
         gen = self._call('generate', GenerateCandidates.Request(
             object_id=request.object_id, hand=request.hand,
             object_pose=cv.pose_to_msg(object_pose), quiet=True,
             max_candidates=n_candidates, seed=seed), work)
         candidates = gen.candidates.candidates
+        originals.update((c.id, c) for c in candidates)
         if not candidates:
             return [], 0, 0
         context = context_of()   # after the generator accepted the object and hand
@@ -233,7 +236,8 @@ class GraspRanker(GuardedNode):
         return pairs, len(candidates), len(closed)
 
     # --- the same stages in this process ----------------------------------------------------------
-    def _rank_in_process(self, request, object_pose, n_candidates, seed, work, context_of):
+    def _rank_in_process(self, request, object_pose, n_candidates, seed, work, context_of,
+                         originals):
         """The steps of GraspPipeline.rank, with the request's bounds checked between blocks."""
         from graspq_nodes.metric_evaluator import BLOCK
         from graspq_nodes.success_predictor import predict_rows
@@ -242,6 +246,7 @@ class GraspRanker(GuardedNode):
         candidates = self.pipeline.generate(object_key, hand_key, n_candidates, seed,
                                             object_pose)
         resting = self.pipeline.resting_pose_of(object_key, object_pose)
+        originals.update((c.id, cv.candidate_to_msg(c)) for c in candidates)
         context = context_of()
         closures = []
         for start in range(0, len(candidates), BLOCK):
@@ -281,7 +286,9 @@ class GraspRanker(GuardedNode):
             return ranking_context(self.stage.object(request.object_id)[1], object_pose)
 
         rank = self._rank_in_process if self._in_process else self._rank_services
-        pairs, n_cand, n_eval = rank(request, object_pose, n_candidates, seed, work, context_of)
+        originals = {}
+        pairs, n_cand, n_eval = rank(request, object_pose, n_candidates, seed, work, context_of,
+                                     originals)
         stamp = self.get_clock().now().to_msg()
         kept, poses, object_poses, dropped = [], [], [], Counter()
         keys = None
@@ -311,6 +318,7 @@ class GraspRanker(GuardedNode):
             response.grasps.append(RankedGrasp(rank=i + 1, evaluation=evaluation,
                                                prediction=prediction,
                                                hand_pose=cv.pose_to_msg(pose, stamp)))
+        self._remember(request, object_pose, kept, originals)
         self._markers.publish(self._marker_array(request, object_pose, poses, object_poses,
                                                  [p.success_probability for _, p in kept],
                                                  stamp))
@@ -321,6 +329,26 @@ class GraspRanker(GuardedNode):
                                 if dropped else ''))
         return response
 
+
+    def _remember(self, request, object_pose, kept, originals):
+        """Record what rebuilds each handed-out candidate (graspq_core.candidate_registry), so
+        `graspq render --candidate ID` draws any id this service answered."""
+        from graspq_core.candidate_registry import entry, remember
+        if not kept:
+            return
+        object_key, hand_key = self.stage.object(request.object_id)[0], \
+            self.stage.hand(request.hand)[0]
+        resting = self.pipeline.resting_pose_of(object_key, object_pose)
+        items = []
+        for evaluation, _ in kept:
+            c = evaluation.candidate
+            generated = cv.candidate_from_msg(originals.get(c.id, c))
+            items.append(entry(generated, object_key, hand_key, resting,
+                               cv.pose_from_msg(c.hand_pose, 'object')))
+        try:
+            remember(items)
+        except OSError as exc:
+            self.get_logger().warning(f'candidate registry not written: {exc}')
 
     def _marker_array(self, request, object_pose, poses, object_poses, success, stamp):
         """The ranked grasps and the object's mesh: in the tracker's object frame when ranked

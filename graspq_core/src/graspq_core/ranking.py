@@ -355,6 +355,9 @@ class GraspPipeline:
                     unreachable += 1
                     continue
             ranked.append(RankedGrasp(len(ranked) + 1, c, r, predictions[i], reach))
+        # what rebuilds each handed-out id for `graspq render`, whatever generated it
+        from graspq_core.candidate_registry import remember_ranking
+        remember_ranking(object_id, hand, candidates, ranked, orientation_id)
         return Ranking(ranked, len(candidates), len(usable) - unreachable, dict(dropped),
                        context)
 

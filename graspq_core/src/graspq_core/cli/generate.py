@@ -46,6 +46,7 @@ def _generate(args):
 
 
 def _render(args):
+    from graspq_core.candidate_registry import lookup
     from graspq_core.candidates import generate_candidates
     from graspq_core.closure import close_candidate
     from graspq_core.hands import load_hand
@@ -53,17 +54,41 @@ def _render(args):
     from graspq_core.render import render_grasp
     obj = load_object(**_object_spec(args))
     hand = load_hand(args.hand)
+    if lookup(args.candidate) is not None:   # handed out by a ranking: rebuilt as it was
+        return _render_handed_out(args, obj, hand)
     cands = {c.id: c for c in generate_candidates(obj, hand, _params(args), seed=args.seed)}
     if args.candidate not in cands:
         raise InputError(f'no candidate {args.candidate!r} for {obj.id} x {hand.name} with seed '
                          f'{args.seed} and --max {args.max} (see the table of graspq generate)')
-    result = close_candidate(obj, hand, cands[args.candidate])
-    render_grasp(result, obj, args.out, size=(args.width, args.height), yaw=args.yaw,
-                 pitch=args.pitch)
+    from graspq_core.closure import closure_world
+    with closure_world(obj, hand) as world:   # the picture is taken in the closure's world
+        result = close_candidate(obj, hand, cands[args.candidate], world=world)
+        render_grasp(result, obj, args.out, size=(args.width, args.height), yaw=args.yaw,
+                     pitch=args.pitch, world_from_object=world.object_pose())
     info = {'out': args.out, 'candidate_id': args.candidate, 'status': result.status,
             'n_contacts': len(result.grasp.contacts) if result.grasp else 0}
     print(json.dumps(info) if args.json else
           f'{args.out}: {args.candidate} {result.status}, {info["n_contacts"]} contacts')
+    return 0
+
+
+def _render_handed_out(args, obj, hand):
+    from graspq_core.render import render_grasp
+    from graspq_core.render_ranking import entry_for, rebuild_closure
+    item = entry_for(args.candidate, args.object, args.hand)
+    with rebuild_closure(item, obj, hand) as (_, result, offset, placed):
+        render_grasp(result, obj, args.out, size=(args.width, args.height), yaw=args.yaw,
+                     pitch=args.pitch, world_from_object=placed)
+    info = {'out': args.out, 'candidate_id': args.candidate, 'status': result.status,
+            'n_contacts': len(result.grasp.contacts) if result.grasp else 0,
+            'source': 'ranking', 'orientation_id': item['orientation_id'],
+            'closed_from_offset_m': offset}
+    same = '' if offset is None else (
+        ', closed from the ranking\'s pose' if offset <= 1e-3 else
+        f', closed {offset * 1e3:.1f} mm from the ranking\'s pose')
+    print(json.dumps(info) if args.json else
+          f'{args.out}: {args.candidate} {result.status}, {info["n_contacts"]} contacts '
+          f'(as ranked, resting pose {item["orientation_id"]}{same})')
     return 0
 
 
@@ -87,7 +112,9 @@ def register(subparsers):
     p.set_defaults(func=_generate)
     p = subparsers.add_parser('render', help='picture of one closed candidate (headless)')
     _common(p)
-    p.add_argument('--candidate', required=True, help='candidate id (from the generated table)')
+    p.add_argument('--candidate', required=True,
+                   help='candidate id: one a ranking handed out here (graspq rank, RankGrasps, '
+                        'the demo; rebuilt as ranked), else one of the generated table')
     p.add_argument('--out', required=True, help='PNG file')
     p.add_argument('--width', type=int, default=640)
     p.add_argument('--height', type=int, default=480)

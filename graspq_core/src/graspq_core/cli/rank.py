@@ -42,6 +42,8 @@ def _rank(args):
                                     args.min_success, args.candidates, args.seed, pose,
                                     args.mass, reachable_only=not args.include_unreachable)
     rows = [_row(g) for g in result.ranked]
+    if args.render:
+        _render(args, result.ranked)
     if args.json:
         print(json.dumps({'object': args.object, 'hand': args.hand,
                           'object_pose': {'frame_id': pose.frame_id,
@@ -60,6 +62,26 @@ def _rank(args):
         print(f'{r["rank"]:<5} {r["candidate_id"]:<18} {r["p_success"]:>9.3f} {r["class"]:<8} '
               f'{"yes" if r["force_closure"] else "no":<3} {r["QC1"]:>6.3f} {r["QA1"]:>6.3f}')
     return 0
+
+
+def _render(args, ranked):
+    """--render DIR: the top grasps side by side in DIR/ranked_<object>_<hand>.png."""
+    import os
+    import sys
+
+    from graspq_core.render_ranking import render_ranking
+    if not ranked:
+        raise InputError('--render: no grasp was ranked')
+    os.makedirs(args.render, exist_ok=True)
+    name = f'ranked_{os.path.basename(args.object)}_{os.path.basename(args.hand)}.png'
+    path = os.path.join(args.render, name)
+    render_ranking([(g.rank, g.candidate.id, g.prediction['success_probability'])
+                    for g in ranked[:RENDERED]], args.object, args.hand, path)
+    print(f'{path}: the {min(len(ranked), RENDERED)} best grasps', file=sys.stderr)
+
+
+#: grasps drawn by --render at most (two rows of four)
+RENDERED = 8
 
 
 def _row(ranked):
@@ -101,4 +123,7 @@ def register(subparsers):
     p.add_argument('--include-unreachable', action='store_true',
                    help='do not drop grasps the arm cannot execute at the pose')
     p.add_argument('--json', action='store_true', help='print the ranking as JSON')
+    p.add_argument('--render', metavar='DIR',
+                   help=f'also draw the best grasps (at most {RENDERED}; hand closed, contacts, '
+                        'p_success) side by side in DIR/ranked_<object>_<hand>.png')
     p.set_defaults(func=_rank)
