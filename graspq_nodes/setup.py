@@ -14,7 +14,10 @@ setup(
         ('share/' + package_name, ['package.xml']),
         (os.path.join('share', package_name, 'launch'),
          glob(os.path.join('launch', '*launch.[pxy][yma]*'))),
-        (os.path.join('share', package_name, 'config'), glob(os.path.join('config', '*.yaml'))),
+        # parameter files, the RViz config and the Foxglove layout
+        (os.path.join('share', package_name, 'config'),
+         glob(os.path.join('config', '*.yaml')) + glob(os.path.join('config', '*.rviz'))
+         + glob(os.path.join('config', '*.json'))),
     ],
     install_requires=['setuptools'],
     zip_safe=True,
