@@ -27,6 +27,7 @@
     max_candidates: 200
     max_candidates_limit: 2000          # cap: requests above it are refused
     publish: true
+    sampler: table                      # table (hands above the table, pre-grasps sized to the object) or thesis
     table_clearance: 0.01               # m: with an object pose, drop hands reaching below the table
 /**/metric_evaluator:
   ros__parameters:
@@ -39,10 +40,12 @@
 /**/grasp_ranker:
   ros__parameters:
     in_process: false
+    sampler: table                      # in-process mode only (the generator's own parameter otherwise)
     reachable_only: true               # only grasps the executor's arm can carry out at the object pose
     max_candidates: 200
     max_candidates_limit: 2000
     stage_timeout: 60.0
+    pose_wait_s: 5.0                   # a request without a pose waits this long for the first tracked one
     generate_candidates_service: generate_candidates
     evaluate_grasps_service: evaluate_grasps
     predict_grasps_service: predict_grasps

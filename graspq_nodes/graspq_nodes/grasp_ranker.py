@@ -36,6 +36,7 @@ from graspq_nodes import names, qos
 from graspq_nodes import validation as check
 from graspq_nodes.guard import Cancelled, GuardedNode
 from graspq_nodes.markers import grasp_markers
+from graspq_nodes.metric_evaluator import BLOCK
 from graspq_nodes.policy import check_name
 from graspq_nodes.spin import declare, run
 
@@ -84,13 +85,25 @@ class GraspRanker(GuardedNode):
                                      "the tracker's tf frame of the object: markers of grasps "
                                      'ranked at the tracked pose are drawn in it, so they follow '
                                      "the object ('' = in the pose's frame)", read_only=True)
+        self._pose_wait = declare(self, 'pose_wait_s', 5.0,
+                                  's a request without an object pose waits for the first '
+                                  'tracked pose (a stack may ask before its tracker runs)',
+                                  read_only=True)
+        check.finite(self._pose_wait, 'pose_wait_s', 0.0, 600.0)
         self._latest_pose = None
         self._pose_lock = threading.Lock()
+        self._first_pose = threading.Event()
         group = ReentrantCallbackGroup()
         from graspq_nodes.stage import Stage
         # objects and hands under the node's file policy: the context and the arm's checks need
         # them in both modes
-        self.stage = Stage(self, GraspPipeline())
+        sampler = declare(self, 'sampler', 'table',
+                          "in-process mode: candidate sampler, 'table' or 'thesis'",
+                          read_only=True)
+        from graspq_core.candidates import SAMPLERS, CandidateParams
+        if sampler not in SAMPLERS:
+            raise InputError(f'sampler must be one of {", ".join(SAMPLERS)}, got {sampler!r}')
+        self.stage = Stage(self, GraspPipeline(CandidateParams(sampler=sampler)))
         self.pipeline = self.stage.pipeline
         if self._in_process:
             from graspq_nodes.success_predictor import load_allowed
@@ -115,16 +128,20 @@ class GraspRanker(GuardedNode):
         pose = self.workspace.object_pose(msg, 'tracked object pose')
         with self._pose_lock:
             self._latest_pose = pose
+        self._first_pose.set()
 
-    def _object_pose(self, request):
+    def _object_pose(self, request, work):
         if request.object_pose.header.frame_id:
             return self.workspace.object_pose(request.object_pose)
+        end = time.monotonic() + self._pose_wait
+        while not self._first_pose.wait(min(PRESENCE_POLL, max(end - time.monotonic(), 0.0))):
+            work.check()   # the caller went away, the deadline passed or the node stops
+            if time.monotonic() >= end:
+                raise InputError(f'no object pose given and none received on '
+                                 f'{self.resolve_topic_name(names.OBJECT_POSE)} within '
+                                 f'{self._pose_wait:g} s (pose_wait_s)')
         with self._pose_lock:
-            latest = self._latest_pose
-        if latest is None:
-            raise InputError(f'no object pose given and none received on '
-                             f'{self.resolve_topic_name(names.OBJECT_POSE)}')
-        return latest
+            return self._latest_pose
 
     # --- the stages through their services ------------------------------------------------------
     def _call(self, name, request, work):
@@ -206,25 +223,46 @@ class GraspRanker(GuardedNode):
             raise StageError(f'{srv}: {response.message}')
         return response
 
+    def _reachable_first(self, request, candidates, object_pose, work, dropped, to_candidate):
+        """The candidates the arm reaches at the object pose (checked before closing, so the
+        closings go to grasps the executor can carry out); the others counted in ``dropped``."""
+        if not (self._reachable_only and candidates):
+            return list(candidates)
+        keys = self.stage.object(request.object_id)[0], self.stage.hand(request.hand)[0]
+        kept = []
+        for start in range(0, len(candidates), BLOCK):
+            work.check()
+            block = list(candidates[start:start + BLOCK])
+            ok, counts = self.pipeline.reachable(*keys, [to_candidate(c) for c in block],
+                                                 object_pose)
+            ids = {c.id for c in ok}
+            kept += [c for c in block if c.id in ids]
+            dropped.update(counts)
+        return kept
+
     def _rank_services(self, request, object_pose, n_candidates, seed, work, context_of,
-                       originals):
+                       dropped, originals):
         """(list of (evaluation msg, prediction msg) by predicted success, n_cand, n_eval);
         ``originals`` receives the generated candidate messages by id."""
         gen = self._call('generate', GenerateCandidates.Request(
             object_id=request.object_id, hand=request.hand,
             object_pose=cv.pose_to_msg(object_pose), quiet=True,
             max_candidates=n_candidates, seed=seed), work)
-        candidates = gen.candidates.candidates
-        originals.update((c.id, c) for c in candidates)
-        if not candidates:
+        generated = gen.candidates.candidates
+        originals.update((c.id, c) for c in generated)
+        if not generated:
             return [], 0, 0
+        candidates = self._reachable_first(request, generated, object_pose, work, dropped,
+                                           cv.candidate_from_msg)
+        if not candidates:
+            return [], len(generated), 0
         context = context_of()   # after the generator accepted the object and hand
         ev = self._call('evaluate', EvaluateGrasps.Request(
             object_id=request.object_id, candidates=candidates,
             object_pose=cv.pose_to_msg(object_pose)), work)
         closed = [e for e in ev.evaluations if e.closure_status == GraspEvaluation.CLOSURE_OK]
         if not closed:
-            return [], len(candidates), 0
+            return [], len(generated), 0
         pr = self._call('predict', PredictGrasps.Request(
             evaluations=closed, object_mass=context['object_mass'],
             object_volume=context['object_volume'],
@@ -233,18 +271,19 @@ class GraspRanker(GuardedNode):
         if len(pr.predictions) != len(closed):
             raise StageError('the predictor answered another number of predictions')
         pairs = sorted(zip(closed, pr.predictions), key=lambda ep: -ep[1].success_probability)
-        return pairs, len(candidates), len(closed)
+        return pairs, len(generated), len(closed)
 
     # --- the same stages in this process ----------------------------------------------------------
     def _rank_in_process(self, request, object_pose, n_candidates, seed, work, context_of,
-                         originals):
+                         dropped, originals):
         """The steps of GraspPipeline.rank, with the request's bounds checked between blocks."""
-        from graspq_nodes.metric_evaluator import BLOCK
         from graspq_nodes.success_predictor import predict_rows
         object_key, _ = self.stage.object(request.object_id)
         hand_key, _ = self.stage.hand(request.hand)
-        candidates = self.pipeline.generate(object_key, hand_key, n_candidates, seed,
-                                            object_pose)
+        generated = self.pipeline.generate(object_key, hand_key, n_candidates, seed,
+                                           object_pose)
+        candidates = self._reachable_first(request, generated, object_pose, work, dropped,
+                                           lambda c: c)
         resting = self.pipeline.resting_pose_of(object_key, object_pose)
         originals.update((c.id, cv.candidate_to_msg(c)) for c in candidates)
         context = context_of()
@@ -265,7 +304,7 @@ class GraspRanker(GuardedNode):
             c, r = usable[i]
             pairs.append((cv.evaluation_to_msg(cv.candidate_to_msg(c), r, stamp),
                           cv.prediction_to_msg(c.id, predictions[i], self.model_id)))
-        return pairs, len(candidates), len(usable)
+        return pairs, len(generated), len(usable)
 
     def _on_rank(self, request, response, work):
         if request.max_grasps == 0:
@@ -279,18 +318,19 @@ class GraspRanker(GuardedNode):
         seed = check.seed(request.seed)
         n_candidates = check.count(request.max_candidates or self._default_candidates, self._cap,
                                    'max_candidates')
-        object_pose = self._object_pose(request)
+        object_pose = self._object_pose(request, work)
 
         def context_of():
             # resolved where the stages have checked the names: their errors reach the caller
             return ranking_context(self.stage.object(request.object_id)[1], object_pose)
 
         rank = self._rank_in_process if self._in_process else self._rank_services
-        originals = {}
+        dropped: Counter = Counter()
+        originals: dict = {}
         pairs, n_cand, n_eval = rank(request, object_pose, n_candidates, seed, work, context_of,
-                                     originals)
+                                     dropped, originals)
         stamp = self.get_clock().now().to_msg()
-        kept, poses, object_poses, dropped = [], [], [], Counter()
+        kept, poses, object_poses = [], [], []
         keys = None
         if self._reachable_only and pairs:
             keys = self.stage.object(request.object_id)[0], self.stage.hand(request.hand)[0]
@@ -328,7 +368,6 @@ class GraspRanker(GuardedNode):
                                 f'{k} {v}' for k, v in sorted(dropped.items()))
                                 if dropped else ''))
         return response
-
 
     def _remember(self, request, object_pose, kept, originals):
         """Record what rebuilds each handed-out candidate (graspq_core.candidate_registry), so
