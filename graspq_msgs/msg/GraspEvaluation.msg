@@ -13,3 +13,7 @@ Contact[] contacts
 # Hand joints after closing.
 sensor_msgs/JointState joints
 QualityMetrics metrics
+# What the closure tells beyond the metrics (graspq_core.closure.features: contacts per link kind,
+# spread, height, approach against gravity, ...), name by name, for the success predictor.
+string[] feature_names
+float64[] feature_values

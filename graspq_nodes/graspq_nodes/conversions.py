@@ -173,8 +173,9 @@ def metric_result_to_msg(result, normalization_id='thesis_p10_p90'):
 
 # --- evaluations and predictions ----------------------------------------------------------------
 
-def evaluation_to_msg(candidate_msg, closure, stamp=None, frame_id='object'):
-    """A candidate message and a closure.ClosureResult -> graspq_msgs/GraspEvaluation."""
+def evaluation_to_msg(candidate_msg, closure, stamp=None, frame_id='object', features=None):
+    """A candidate message and a closure.ClosureResult -> graspq_msgs/GraspEvaluation
+    (``features``: dict name -> value, the closure features)."""
     msg = GraspEvaluation(candidate=candidate_msg)
     msg.header.frame_id = frame_id
     if stamp is not None:
@@ -192,6 +193,9 @@ def evaluation_to_msg(candidate_msg, closure, stamp=None, frame_id='object'):
         msg.contacts = contacts_to_msg(grasp.contacts, [j.name for j in grasp.joints] or names)
         msg.joints = joint_state_msg(names, grasp.joint_positions, stamp)
     msg.metrics = metric_result_to_msg(closure.metrics)
+    if features:
+        msg.feature_names = list(features)
+        msg.feature_values = [float(v) for v in features.values()]
     return msg
 
 
@@ -206,6 +210,9 @@ def evaluation_features(msg):
     """graspq_msgs/GraspEvaluation -> dict of raw metrics + force_closure (predictor input)."""
     raw, _, fc = metrics_from_msg(msg.metrics)
     raw['force_closure'] = fc
+    if len(msg.feature_names) != len(msg.feature_values):
+        raise InputError('evaluation feature_names and feature_values differ in length')
+    raw.update(zip(msg.feature_names, (float(v) for v in msg.feature_values)))
     return raw
 
 
@@ -219,6 +226,8 @@ def prediction_to_msg(candidate_id, prediction, model_id):
         p_fragile=float(prediction.get('p_fragile', float('nan'))),
         p_futile=float(prediction.get('p_futile', float('nan'))),
         success_probability=float(prediction.get('success_probability', float('nan'))),
+        ranking_score=float(prediction.get('ranking_score', prediction.get(
+            'success_probability', float('nan')))),
         model_id=model_id)
 
 

@@ -19,6 +19,7 @@ a request (its node stopped or was restarted) or answers an error gives the call
 own deadline passes or the node stops.
 """
 
+import math
 import threading
 import time
 from collections import Counter
@@ -30,7 +31,8 @@ from rclpy.callback_groups import ReentrantCallbackGroup
 from visualization_msgs.msg import MarkerArray
 
 from graspq_core.errors import GraspqError, InputError
-from graspq_core.ranking import GraspPipeline, ranking_context
+from graspq_core.ranking import (GraspPipeline, feature_row, ranked_order, ranking_context,
+                                 ranking_gravity)
 from graspq_nodes import conversions as cv
 from graspq_nodes import names, qos
 from graspq_nodes import validation as check
@@ -48,6 +50,10 @@ SERVICE_WAIT = 5.0
 CLIENT_SETTLE = 0.5
 #: Seconds without calls after which the ranker destroys its client of a stage.
 CLIENT_IDLE = 2.0
+
+
+def _finite(value, default=-1.0):
+    return value if math.isfinite(value) else default
 
 
 class StageError(GraspqError):
@@ -270,7 +276,11 @@ class GraspRanker(GuardedNode):
                             z=context['gravity_z'])), work)
         if len(pr.predictions) != len(closed):
             raise StageError('the predictor answered another number of predictions')
-        pairs = sorted(zip(closed, pr.predictions), key=lambda ep: -ep[1].success_probability)
+        # by calibrated probability, then the model's own score, then QC1: never by the order
+        # the candidates were generated in
+        pairs = sorted(zip(closed, pr.predictions),
+                       key=lambda ep: (-ep[1].success_probability, -ep[1].ranking_score,
+                                       -_finite(ep[0].metrics.qc1)))
         return pairs, len(generated), len(closed)
 
     # --- the same stages in this process ----------------------------------------------------------
@@ -294,10 +304,11 @@ class GraspRanker(GuardedNode):
                                                orientation_id=resting)
         usable = [(c, r) for c, r in zip(candidates, closures)
                   if r.status == 'ok' and r.metrics is not None]
-        rows = [{**r.metrics.raw, 'force_closure': r.metrics.force_closure, **context}
-                for _, r in usable]
+        obj, hand = self.pipeline.object(object_key), self.pipeline.hand(hand_key)
+        gravity = ranking_gravity(object_pose)
+        rows = [feature_row(obj, hand, r, context, gravity) for _, r in usable]
         predictions = predict_rows(self.predictor, rows)
-        order = sorted(range(len(usable)), key=lambda i: -predictions[i]['success_probability'])
+        order = ranked_order(predictions, [r.metrics.raw['QC1'] for _, r in usable])
         stamp = self.get_clock().now().to_msg()
         pairs = []
         for i in order:

@@ -16,7 +16,8 @@ from graspq_msgs.srv import EvaluateGrasps
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 
 from graspq_core.errors import GraspqError, InputError
-from graspq_core.ranking import GraspPipeline
+from graspq_core.closure.features import features_of_closure
+from graspq_core.ranking import GraspPipeline, ranking_gravity
 from graspq_core.relabel import recompute_metrics
 from graspq_nodes import conversions as cv
 from graspq_nodes import names, qos
@@ -79,6 +80,12 @@ class MetricEvaluator(GuardedNode):
                                               friction, orientation_id)
         return results
 
+    def _features(self, obj, candidate, result, gravity):
+        """The closure features of an evaluation (None without a grasp with metrics)."""
+        if result.status != 'ok' or result.metrics is None:
+            return None
+        return features_of_closure(obj, self.pipeline.hand(candidate.hand), result, gravity)
+
     def _on_evaluate(self, request, response, work):
         if not request.candidates:
             raise InputError('no candidates to evaluate')
@@ -93,8 +100,10 @@ class MetricEvaluator(GuardedNode):
         results = self._closures(object_key, candidates, request.friction or self._friction,
                                  work, self.pipeline.resting_pose_of(object_key, pose))
         stamp = self.get_clock().now().to_msg()
-        response.evaluations = [cv.evaluation_to_msg(msg, r, stamp)
-                                for msg, r in zip(request.candidates, results)]
+        gravity = ranking_gravity(pose)
+        response.evaluations = [
+            cv.evaluation_to_msg(msg, r, stamp, features=self._features(obj, c, r, gravity))
+            for msg, c, r in zip(request.candidates, candidates, results)]
         ok = sum(e.closure_status == 0 for e in response.evaluations)
         response.success = True
         response.message = f'{ok} of {len(response.evaluations)} candidates closed on the object'
@@ -115,8 +124,10 @@ class MetricEvaluator(GuardedNode):
         work = Work(self, self.request_timeout)
         results = self._closures(object_key, [c for _, c in parsed], self._friction, work)
         stamp = self.get_clock().now().to_msg()
-        for (i, _), result in zip(parsed, results):
-            out[i] = cv.evaluation_to_msg(msg.candidates[i], result, stamp)
+        gravity = ranking_gravity(None)
+        for (i, c), result in zip(parsed, results):
+            out[i] = cv.evaluation_to_msg(msg.candidates[i], result, stamp,
+                                          features=self._features(obj, c, result, gravity))
         array = GraspEvaluationArray(evaluations=out)
         array.header.frame_id = 'object'
         array.header.stamp = stamp

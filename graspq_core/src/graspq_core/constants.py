@@ -56,3 +56,8 @@ def try_id(cluster, try_index):
 #: the candidate samplers (graspq_core.candidates): ``table`` (an object resting on a support, the
 #: default) and ``thesis`` (the thesis's approach rays, section 3.4)
 SAMPLERS = ('table', 'thesis')
+
+#: what a closure tells beyond the ten metrics (graspq_core.closure.features), in column order
+CLOSURE_FEATURES = ('n_contacts', 'n_fingers', 'palm_contacts', 'proximal_contacts',
+                    'distal_contacts', 'contact_spread', 'contact_height', 'approach_gravity',
+                    'palm_distance', 'closing_fraction')

@@ -8,15 +8,21 @@ import csv
 import math
 import os
 
-from graspq_core.constants import CLASSES, METRIC_NAMES
+from graspq_core.constants import CLASSES, CLOSURE_FEATURES, METRIC_NAMES
 from graspq_core.errors import InputError
 
+#: what a ranking knows of a candidate beyond its metrics: force closure and the closure features
+#: (:mod:`graspq_core.closure.features`); NaN in tables written before they were recorded
+CANDIDATE_EXTRA = ('force_closure',) + CLOSURE_FEATURES
 TRY_COLUMNS = (
     ('try_id', 'cluster_id', 'group_id', 'candidate_id', 'object_id', 'hand', 'variant',
      'object_mass', 'object_volume', 'orientation_id', 'gravity_x', 'gravity_y', 'gravity_z',
      'try_index', 'score', 'reason', 'last_step', 'lift_height', 'hold_time')
     + METRIC_NAMES + tuple(f'{n}_n' for n in METRIC_NAMES) + ('force_closure',)
-    + tuple(f'cand_{n}' for n in METRIC_NAMES) + ('cluster_label', 'group_label'))
+    + tuple(f'cand_{n}' for n in METRIC_NAMES) + tuple(f'cand_{n}' for n in CANDIDATE_EXTRA)
+    + ('cluster_label', 'group_label'))
+#: columns an older try table may lack (read as NaN)
+OPTIONAL_COLUMNS = frozenset(f'cand_{n}' for n in CANDIDATE_EXTRA)
 _STR = {'try_id', 'cluster_id', 'group_id', 'candidate_id', 'object_id', 'hand', 'variant',
         'score', 'reason', 'last_step', 'cluster_label', 'group_label'}
 _INT = {'orientation_id', 'try_index'}
@@ -29,8 +35,8 @@ def try_row(record, candidate_metrics=None, cluster_label='', group_label=''):
     Parameters
     ----------
     record : types.ExperimentalGrasp
-    candidate_metrics : dict metric name -> value or None, the candidate's (static closure)
-        metrics for the ``cand_*`` columns (NaN when not given)
+    candidate_metrics : dict name -> value or None, the candidate's (static closure) metrics,
+        force closure and closure features for the ``cand_*`` columns (NaN when not given)
     cluster_label, group_label : '' or 'ROBUST' | 'FRAGILE' | 'FUTILE'
 
     Returns
@@ -58,7 +64,7 @@ def try_row(record, candidate_metrics=None, cluster_label='', group_label=''):
     for n in METRIC_NAMES:
         row[f'{n}_n'] = float(record.metrics_normalized.get(n, math.nan))
     row['force_closure'] = bool(record.force_closure)
-    for n in METRIC_NAMES:
+    for n in METRIC_NAMES + CANDIDATE_EXTRA:
         row[f'cand_{n}'] = float(candidate_metrics.get(n, math.nan))
     row['cluster_label'] = cluster_label
     row['group_label'] = group_label
@@ -84,7 +90,7 @@ def write_tries_csv(rows, path):
         writer = csv.DictWriter(f, fieldnames=columns, extrasaction='raise')
         writer.writeheader()
         for row in rows:
-            missing = [c for c in TRY_COLUMNS if c not in row]
+            missing = [c for c in TRY_COLUMNS if c not in row and c not in OPTIONAL_COLUMNS]
             if missing:
                 raise InputError(f'try row lacks column(s) {", ".join(missing)}')
             writer.writerow({k: _cell(row.get(k, '')) for k in columns})
@@ -103,10 +109,13 @@ def read_tries_csv(path):
         raise InputError(f'{path}: no such try table')
     with open(path, newline='', encoding='utf-8') as f:
         reader = csv.DictReader(f)
-        missing = [c for c in TRY_COLUMNS if c not in (reader.fieldnames or ())]
+        missing = [c for c in TRY_COLUMNS if c not in (reader.fieldnames or ())
+                   and c not in OPTIONAL_COLUMNS]
         if missing:
             raise InputError(f'{path}: missing column(s) {", ".join(missing[:5])}')
-        return [{k: _parse(k, v) for k, v in row.items()} for row in reader]
+        absent = dict.fromkeys((c for c in OPTIONAL_COLUMNS
+                                if c not in (reader.fieldnames or ())), math.nan)
+        return [{**{k: _parse(k, v) for k, v in row.items()}, **absent} for row in reader]
 
 
 def _cell(value):

@@ -250,7 +250,8 @@ class GraspPipeline:
             out.append({'class': p['label'], 'p_robust': probs.get('ROBUST', math.nan),
                         'p_fragile': probs.get('FRAGILE', math.nan),
                         'p_futile': probs.get('FUTILE', math.nan),
-                        'success_probability': p['success_probability']})
+                        'success_probability': p['success_probability'],
+                        'ranking_score': p.get('ranking_score', p['success_probability'])})
         return out
 
     def resting_pose_of(self, object_id, object_pose):
@@ -357,9 +358,11 @@ class GraspPipeline:
             usable.append((executable(c, r), r, r.metrics))
         obj = self.object(object_id)
         context = ranking_context(obj, object_pose, object_mass)
-        rows = [{**m.raw, 'force_closure': m.force_closure, **context} for _, _, m in usable]
+        gravity = np.array([context['gravity_x'], context['gravity_y'], context['gravity_z']])
+        model = self.hand(hand)
+        rows = [feature_row(obj, model, r, context, gravity) for _, r, _ in usable]
         predictions = self.predict(predictor, rows)
-        order = sorted(range(len(usable)), key=lambda i: -predictions[i]['success_probability'])
+        order = ranked_order(predictions, [m.raw['QC1'] for _, _, m in usable])
         # the arm's checks cost more than the rest of a table lookup: they run in predicted order
         # (predictions do not depend on them) until max_grasps reachable grasps are found
         ranked: list[Any] = []
@@ -386,6 +389,26 @@ class GraspPipeline:
         return Ranking(ranked, n_candidates, len(usable) - unreachable, dict(dropped), context)
 
 
+def feature_row(obj, hand, closure, context, gravity):
+    """The model's input of one closure: the ten metrics, force closure, the closure features
+    (:mod:`graspq_core.closure.features`) and the ranking's context."""
+    from graspq_core.closure.features import features_of_closure
+    metrics = closure.metrics
+    return {**metrics.raw, 'force_closure': metrics.force_closure,
+            **features_of_closure(obj, hand, closure, gravity), **context}
+
+
+def ranked_order(predictions, qc1):
+    """Indices of ``predictions`` best first: by calibrated success probability, then the
+    model's own continuous score (which an isotonic calibration's steps tie), then QC1; never
+    by generation order."""
+    def key(i):
+        p = predictions[i]
+        return (-p['success_probability'], -p.get('ranking_score', 0.0),
+                -np.nan_to_num(qc1[i], nan=-1.0))
+    return sorted(range(len(predictions)), key=key)
+
+
 def executable(candidate, closure):
     """The candidate as its closure closed it: the closure approaches from behind until the hand
     touches and backs off by the standoff, so the pose it closed from (``closure.grasp.hand_pose``,
@@ -397,13 +420,19 @@ def executable(candidate, closure):
     return replace(candidate, pose=grasp.hand_pose)
 
 
+def ranking_gravity(object_pose=None):
+    """(3,) float, unit: gravity in the object frame of ``object_pose`` (types.Pose in a z-up
+    frame), straight down the object frame's -z when no pose is given."""
+    from graspq_core.simulation.world import gravity_in_object
+    if object_pose is None:
+        return np.array([0.0, 0.0, -1.0])
+    return gravity_in_object(object_pose.matrix())
+
+
 def ranking_context(obj, object_pose=None, object_mass=None):
     """The model's context features of a ranking (thesis QMOG): object mass (kg), volume (m^3)
-    and the gravity direction in the object frame (from the object pose; straight down the object
-    frame's -z when no pose is given)."""
-    from graspq_core.simulation.world import gravity_in_object
-    gravity = (np.array([0.0, 0.0, -1.0]) if object_pose is None
-               else gravity_in_object(object_pose.matrix()))
+    and the gravity direction in the object frame (:func:`ranking_gravity`)."""
+    gravity = ranking_gravity(object_pose)
     return {'object_mass': float(obj.mass if object_mass is None else object_mass),
             'object_volume': float(obj.volume),
             'gravity_x': float(gravity[0]), 'gravity_y': float(gravity[1]),

@@ -72,7 +72,7 @@ def test_load_errors(tmp_path):
 
 def test_signals_dimensions(syn_table):
     dims = {name: datasets.feature_matrix(syn_table, name).shape[1] for name in datasets.SIGNALS}
-    assert dims == {'QM': 7, 'QMO': 9, 'QMG': 10, 'QMOG': 12, 'QFOG': 16}
+    assert dims == {'QM': 7, 'QMO': 9, 'QMG': 10, 'QMOG': 12, 'QFOG': 16, 'QFOGC': 26}
     X = datasets.feature_matrix(syn_table, 'QM', source='candidate')
     assert np.allclose(X[:, 0], syn_table['cand_QA1'])
     with pytest.raises(InputError):
@@ -151,7 +151,7 @@ def test_summary(syn_table):
 def test_synthetic_table_round_trips_through_the_shared_writer(tmp_path):
     from graspq_core.datasets_io import TRY_COLUMNS, write_tries_csv
     table = synthetic_campaign(n_objects=2, candidates_per_object=2, seed=9)
-    assert set(TRY_COLUMNS) <= set(table.columns)
+    assert set(TRY_COLUMNS) <= set(table.columns)   # the candidate extras as NaN
     table.loc[0, 'QD2'] = np.nan  # written as an empty cell
     path = write_tries_csv(table.to_dict('records'), tmp_path / 'tries.csv')
     loaded = datasets.load_tries(str(path))

@@ -42,6 +42,15 @@ def _run(args):
     return 0
 
 
+def _enrich(args):
+    from graspq_core.execution.campaign_grid import enrich_tries
+    summary = enrich_tries(args.campaign)
+    print(json.dumps(summary) if args.json else
+          f"{summary['table']}: candidate features for {summary['filled']} of "
+          f"{summary['tries']} tries")
+    return 0
+
+
 def register(subparsers):
     p = subparsers.add_parser(
         'campaign', help='executed tries over many objects and hands (bags + one dataset)',
@@ -64,6 +73,14 @@ def register(subparsers):
                    help='record pose and joint streams in the bags (bigger bags)')
     p.add_argument('--json', action='store_true', help='print a JSON summary')
     p.set_defaults(func=_run)
+    p = subparsers.add_parser(
+        'campaign-features', help="fill a campaign's candidate feature columns from its runs",
+        description="Recompute the cand_force_closure and closure-feature columns of a "
+                    "campaign's tries.csv from its runs' candidate tables (campaigns run before "
+                    "those columns were recorded).")
+    p.add_argument('campaign', help='the campaign folder (graspq campaign --out)')
+    p.add_argument('--json', action='store_true')
+    p.set_defaults(func=_enrich)
     register_physics(subparsers)
 
 

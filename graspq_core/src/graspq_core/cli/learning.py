@@ -48,7 +48,8 @@ def _train(args):
     predictor = GraspSuccessPredictor(
         classifier=args.classifier, features=args.features, source=args.source,
         label_by=args.label_by, cv_split=args.split if args.split != 'random' else 'groups',
-        grid=args.grid, n_splits=args.folds, scoring=args.scoring, seed=args.seed)
+        grid=args.grid, n_splits=args.folds, scoring=args.scoring, seed=args.seed,
+        calibration=args.calibration)
     bar = tqdm(file=sys.stderr, disable=None, desc='train', unit='fit')
 
     def progress(what):
@@ -82,8 +83,72 @@ def _train(args):
     return 0
 
 
+def _rankers(args):
+    """Grouped CV over the training objects of every ordering (learning.ranking_eval)."""
+    import os
+
+    import numpy as np
+    from tqdm import tqdm
+    from graspq_core.learning import splits
+    from graspq_core.learning.ranking_eval import compare
+    table = _load_tries(args.data)
+    train_idx, test_idx = splits.train_test_indices(table, 'objects', args.test_size, args.seed)
+    held_out = sorted(table.iloc[test_idx]['object_id'].unique().tolist())
+    train = table.iloc[train_idx]
+    models = [m for m in args.models.split(',') if m]
+    bar = tqdm(file=sys.stderr, disable=None, desc='rankers', unit='fit')
+
+    def progress(what):
+        bar.set_postfix_str(what)
+        bar.update()
+
+    result = compare(train, models, args.features, args.folds, args.seed, progress)
+    bar.close()
+    result['test_objects_left_out'] = held_out
+    os.makedirs(args.out, exist_ok=True)
+    with open(os.path.join(args.out, 'rankers.json'), 'w') as f:
+        json.dump(result, f, indent=1, default=float)
+    lines = [f"# Orderings by grouped CV over {len(result['folds'])} object folds "
+             f"(`graspq rankers`)", '',
+             f"{result['n_tries']} tries, {result['n_clusters']} candidates (clusters) of the "
+             f"training objects; the test objects {', '.join(held_out)} are left out. Features: "
+             f"{', '.join(result['features'])}.", '',
+             '| ordering | top-1 | top-5 | AUC | accuracy | ECE |',
+             '| --- | --- | --- | --- | --- | --- |']
+    best = sorted(result['orderings'].items(), key=lambda kv: -np.nan_to_num(kv[1]['top1']))
+    # ranked by top-1 on the training objects: the held-out test objects never choose
+    for name, row in best:
+        lines.append(f"| {name} | {row['top1']:.3f} | {row['top5']:.3f} | "
+                     f"{_f(row.get('auc'))} | {_f(row.get('accuracy'))} | {_f(row.get('ece'))} |")
+    text = '\n'.join(lines) + '\n'
+    with open(os.path.join(args.out, 'rankers.md'), 'w') as f:
+        f.write(text)
+    _plot_rankers(best, os.path.join(args.out, 'rankers.png'))
+    print(json.dumps(result, default=float) if args.json else text)
+    return 0
+
+
+def _plot_rankers(rows, path):
+    import numpy as np
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=(9, 3.6))
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    x = np.arange(len(rows))
+    ax.bar(x - 0.2, [r['top1'] for _, r in rows], 0.4, label='top-1')
+    ax.bar(x + 0.2, [r['top5'] for _, r in rows], 0.4, label='top-5')
+    ax.set_xticks(x, [name for name, _ in rows], rotation=60, ha='right', fontsize=8)
+    ax.set_ylim(0, 1)
+    ax.set_ylabel('executed success')
+    ax.set_title('Orderings of the candidates of a case (grouped CV over objects)')
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
 def _f(v):
-    return '-' if v is None else f'{v:.3f}'
+    return '-' if v is None or v != v else f'{v:.3f}'
 
 
 def _score(args):
@@ -142,7 +207,10 @@ def register(subparsers):
     p.add_argument('--seed', type=int, default=0)
     p.add_argument('--classifier', default='auto',
                    help="zoo classifier name or 'auto' (best by grouped CV; default)")
-    p.add_argument('--features', default='QM', choices=('QM', 'QMO', 'QMG', 'QMOG', 'QFOG'))
+    p.add_argument('--features', default='QM',
+                   choices=('QM', 'QMO', 'QMG', 'QMOG', 'QFOG', 'QFOGC'),
+                   help='input signal (QFOGC: all metrics, force closure, object, gravity and '
+                        'the closure features)')
     p.add_argument('--source', default='try', choices=('try', 'candidate'),
                    help='metrics of the executed grasp (try) or of the candidate')
     p.add_argument('--label-by', default='group_id', choices=('group_id', 'cluster_id'))
@@ -152,10 +220,33 @@ def register(subparsers):
                         'roc_auc for a ranking model: the order of the predictions)')
     p.add_argument('--folds', type=int, default=5,
                    help='grouped CV folds for the search and calibration (default 5)')
+    p.add_argument('--calibration', default='sigmoid', choices=('sigmoid', 'isotonic'),
+                   help='calibration of the probabilities on held-out groups (isotonic wants '
+                        'more than ~1,000 tries per fold)')
     p.add_argument('--refit-all', action='store_true',
                    help='after the held-out evaluation, refit on all data before saving')
     p.add_argument('--json', action='store_true', help='print a JSON document')
     p.set_defaults(func=_train)
+
+    p = subparsers.add_parser(
+        'rankers', help='compare orderings of candidates by grouped CV on the training objects',
+        description='Score every ordering (zoo classifiers, LightGBM LambdaRank, each single '
+                    'metric, the mean normalised metric, random, the ceiling) by top-1 / top-5 '
+                    'executed success and AUC, grouped by object, on the training objects of '
+                    'graspq train --split objects (its test objects are left out).')
+    p.add_argument('--data', nargs='+', required=True, metavar='DIR')
+    p.add_argument('--out', required=True, metavar='DIR')
+    p.add_argument('--models', default='hgb,hgb_monotone,lambdarank,logreg,knn,tree,mlp,'
+                   'naive_bayes,svm,gp',
+                   help='comma-separated zoo classifiers and/or lambdarank')
+    p.add_argument('--features', default='QFOGC',
+                   choices=('QM', 'QMO', 'QMG', 'QMOG', 'QFOG', 'QFOGC'))
+    p.add_argument('--folds', type=int, default=5, help='object folds (default 5)')
+    p.add_argument('--test-size', type=float, default=0.2,
+                   help='share of objects graspq train holds out (left out here; default 0.2)')
+    p.add_argument('--seed', type=int, default=0)
+    p.add_argument('--json', action='store_true')
+    p.set_defaults(func=_rankers)
 
     p = subparsers.add_parser('score', help='score a trained model on try tables (no retraining)')
     p.add_argument('--model', required=True, metavar='MODEL', help='model directory')

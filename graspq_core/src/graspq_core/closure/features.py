@@ -26,10 +26,11 @@ closing_fraction       mean over the closing joints of how far they closed, 0 (l
 
 import numpy as np
 
-#: the closure features, in column order
-CLOSURE_FEATURES = ('n_contacts', 'n_fingers', 'palm_contacts', 'proximal_contacts',
-                    'distal_contacts', 'contact_spread', 'contact_height', 'approach_gravity',
-                    'palm_distance', 'closing_fraction')
+from graspq_core.constants import CLOSURE_FEATURES
+
+__all__ = ['CLOSURE_FEATURES', 'closure_features', 'features_of_closure', 'features_of_row',
+           'link_kinds']
+
 
 
 def link_kinds(hand):
@@ -89,6 +90,24 @@ def closure_features(hand, points, links, hand_pose, joint_names, joint_position
                 fractions.append((q[name] - low) / (high - low))
     out['closing_fraction'] = float(np.mean(fractions)) if fractions else float('nan')
     return out
+
+
+def features_of_row(hand, row, gravity, center, size):
+    """:func:`closure_features` of a candidate table row (``candidates.csv``: the pose it closed
+    from, its ``contacts`` and ``joint_positions`` as JSON); NaN for every feature when the row
+    has no contacts."""
+    import json
+
+    from scipy.spatial.transform import Rotation
+    contacts = json.loads(row.get('contacts') or '[]')
+    if not contacts:
+        return dict.fromkeys(CLOSURE_FEATURES, float('nan'))
+    joints = json.loads(row.get('joint_positions') or '{}')
+    pose = np.eye(4)
+    pose[:3, 3] = [float(row[f'pose_{k}']) for k in 'xyz']
+    pose[:3, :3] = Rotation.from_quat([float(row[f'pose_q{k}']) for k in 'xyzw']).as_matrix()
+    return closure_features(hand, [c['point'] for c in contacts], [c['link'] for c in contacts],
+                            pose, list(joints), list(joints.values()), gravity, center, size)
 
 
 def features_of_closure(obj, hand, result, gravity):

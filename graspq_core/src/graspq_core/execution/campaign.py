@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from graspq_core import constants
+from graspq_core.closure.features import features_of_row
 from graspq_core.constants import METRIC_NAMES
 from graspq_core.engine import make_engine
 from graspq_core.engine import progress as engine_progress
@@ -134,6 +135,11 @@ def closure_statuses(path):
     return dict(Counter(row.get('status', '') for row in read_table(path)))
 
 
+def _gravity(obj, orientation_id):
+    from graspq_core.simulation.world import gravity_in_object
+    return gravity_in_object(obj.stable_poses()[int(orientation_id)][0])
+
+
 def _preshape(row, hand, index, path):
     # the row's own preshape (every table sampler candidate has one), else the hand's by index
     text = row.get('preshape') or ''
@@ -152,8 +158,12 @@ def _preshape(row, hand, index, path):
     return dict(hand.preshapes[index])
 
 
-def candidates_from_table(path, hand):
+def candidates_from_table(path, hand, obj=None):
     """Candidates (status ok) and their metrics from a ``candidates.csv``.
+
+    With ``obj`` (the ObjectModel), the metric dict also has the candidate's ``force_closure``
+    and closure features (:mod:`graspq_core.closure.features`, gravity of the stable pose each
+    row was closed in): what the try table's ``cand_*`` columns record.
 
     Returns
     -------
@@ -178,8 +188,12 @@ def candidates_from_table(path, hand):
                          preshape, index)
         # the resting pose the row was closed in rides on the candidate (not one of its fields)
         cand.orientation_id = int(_float(row.get('orientation_id', 0)) or 0)  # type: ignore[attr-defined]
-        out.append((cand, {m: _float(row.get(m)) for m in METRIC_NAMES},
-                    {m: _float(row.get(f'{m}_n')) for m in METRIC_NAMES}))
+        metrics = {m: _float(row.get(m)) for m in METRIC_NAMES}
+        if obj is not None:
+            metrics['force_closure'] = _float(row.get('force_closure'))
+            gravity = _gravity(obj, int(_float(row.get('orientation_id', 0)) or 0))
+            metrics.update(features_of_row(hand, row, gravity, obj.center, obj.distance_max))
+        out.append((cand, metrics, {m: _float(row.get(f'{m}_n')) for m in METRIC_NAMES}))
     return out
 
 
@@ -291,7 +305,7 @@ def _variants(spec):
     return ('custom',) if given else tuple(spec.variants)
 
 
-def _candidate_entries(spec, hand, orientations):
+def _candidate_entries(spec, hand, orientations, obj=None):
     """(entries by orientation, closure status counts) of the campaign's candidate tables.
 
     The static closure depends on the resting pose (the table under the object, gravity), so
@@ -301,7 +315,7 @@ def _candidate_entries(spec, hand, orientations):
     from graspq_core.candidate_table import generate_table
     from graspq_core.candidates import CandidateParams
     if spec.candidates_path:
-        rows = candidates_from_table(spec.candidates_path, hand)
+        rows = candidates_from_table(spec.candidates_path, hand, obj)
         poses = {c.orientation_id for c, _, _ in rows} or {0}
         entries = {o: [e for e in rows if e[0].orientation_id == o]
                    for o in sorted(poses) if o in orientations}
@@ -314,7 +328,7 @@ def _candidate_entries(spec, hand, orientations):
                               engine=spec.engine, address=spec.address, orientation_id=o,
                               params=CandidateParams(sampler=spec.sampler,
                                                      max_candidates=spec.generate))['path']
-        entries[o] = candidates_from_table(path, hand)
+        entries[o] = candidates_from_table(path, hand, obj)
         statuses.update(closure_statuses(path))
     return entries, statuses
 
@@ -387,8 +401,9 @@ def run_campaign(spec: CampaignSpec, progress: bool = True) -> dict[str, Any]:
     spec_object = dict(spec.object_spec)
     if spec_object.get('mass') is None and spec_object.get('density') is None:
         spec_object['variant'] = spec.variants[0]
-    orientations = wanted_orientations(spec, load_object(**spec_object))
-    by_pose, statuses = _candidate_entries(spec, hand, orientations)
+    first_object = load_object(**spec_object)
+    orientations = wanted_orientations(spec, first_object)
+    by_pose, statuses = _candidate_entries(spec, hand, orientations, first_object)
     unfeasible: Counter = Counter()
     feasible = feasible_orientations(spec, by_pose, progress, unfeasible)
     by_pair = {(e[0].id, o): e for o, rows in by_pose.items() for e in rows}

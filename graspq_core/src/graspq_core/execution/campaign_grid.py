@@ -8,6 +8,7 @@ bag and try table under ``out/runs/<object>__<hand>/``, then one merged dataset
 import os
 import time
 
+from graspq_core.constants import METRIC_NAMES
 from graspq_core.errors import InputError
 
 
@@ -62,3 +63,48 @@ def run_campaigns(objects, hands, out, per_object=8, orientations=2, variants=('
     return {'objects': list(objects), 'hands': list(hands), 'tries': len(rows),
             'scores': scores, 'table': os.path.abspath(table), 'runs': runs,
             'elapsed_s': time.perf_counter() - start}
+
+
+def enrich_tries(out, sampler_objects=None):
+    """Fill the ``cand_*`` force-closure and closure-feature columns of a campaign's merged
+    ``tries.csv`` from its runs' candidate tables (``runs/<object>__<hand>/candidates*.csv``),
+    for campaigns run before those columns were recorded; writes ``tries.csv`` in place.
+
+    Parameters
+    ----------
+    out : str, the campaign folder (``graspq campaign --out``)
+    sampler_objects : dict object id -> ObjectModel or None (built-ins are loaded by id)
+
+    Returns
+    -------
+    dict: table (path), tries, filled (tries whose candidate was found)
+    """
+    import glob
+
+    from graspq_core.datasets_io import read_tries_csv, write_tries_csv
+    from graspq_core.execution.campaign import candidates_from_table
+    from graspq_core.hands import load_hand
+    from graspq_core.objects import load_object
+    table = os.path.join(out, 'tries.csv')
+    rows = read_tries_csv(table)
+    found = {}
+    for run_dir in sorted(glob.glob(os.path.join(out, 'runs', '*__*'))):
+        object_id, hand_name = os.path.basename(run_dir).rsplit('__', 1)
+        obj = (sampler_objects or {}).get(object_id) or load_object(object_id)
+        hand = load_hand(hand_name)
+        for path in sorted(glob.glob(os.path.join(run_dir, 'candidates*.csv'))):
+            for cand, metrics, _ in candidates_from_table(path, hand, obj):
+                key = (object_id, hand.name, cand.id, getattr(cand, 'orientation_id', 0))
+                found[key] = metrics
+    filled = 0
+    for row in rows:
+        metrics = found.get((row['object_id'], row['hand'], row['candidate_id'],
+                             int(row['orientation_id'])))
+        if metrics is None:
+            continue
+        for name, value in metrics.items():
+            if name not in METRIC_NAMES:
+                row[f'cand_{name}'] = float(value)
+        filled += 1
+    write_tries_csv(rows, table)
+    return {'table': os.path.abspath(table), 'tries': len(rows), 'filled': filled}

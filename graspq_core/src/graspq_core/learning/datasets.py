@@ -23,7 +23,8 @@ import pandas as pd
 
 from graspq_core.errors import InputError
 from graspq_core import labels
-from graspq_core.constants import FAIL, INDEPENDENT_METRICS, METRIC_NAMES, SUCCESS
+from graspq_core.constants import (CLOSURE_FEATURES, FAIL, INDEPENDENT_METRICS, METRIC_NAMES,
+                                   SUCCESS)
 
 QM = INDEPENDENT_METRICS
 OBJECT_FEATURES = ('object_volume', 'object_mass')
@@ -34,10 +35,15 @@ SIGNALS = {
     'QMG': QM + GRAVITY_FEATURES,
     'QMOG': QM + OBJECT_FEATURES + GRAVITY_FEATURES,
     'QFOG': METRIC_NAMES + ('force_closure',) + OBJECT_FEATURES + GRAVITY_FEATURES,
+    # + what the closure tells beyond the metrics (graspq_core.closure.features)
+    'QFOGC': METRIC_NAMES + ('force_closure',) + OBJECT_FEATURES + GRAVITY_FEATURES
+    + CLOSURE_FEATURES,
 }
 ID_COLUMNS = ('try_id', 'cluster_id', 'group_id', 'candidate_id', 'object_id', 'hand')
 REQUIRED = ID_COLUMNS + ('score',) + OBJECT_FEATURES + GRAVITY_FEATURES + QM
 VIEWS = ('FS', 'CS', 'SS', 'GS', 'OGS')
+#: the features a try table keeps of the candidate (``cand_<name>``), besides its metrics
+CANDIDATE = ('force_closure',) + CLOSURE_FEATURES
 
 
 def _check(table, where):
@@ -134,7 +140,7 @@ def feature_matrix(table, features='QM', source='try'):
     features : signal name or sequence of column names
     source : ``'try'`` (metrics re-evaluated on the executed grasp, the thesis's experimental
       grasp) or ``'candidate'`` (the candidate's metrics, ``cand_<name>`` columns; what is known
-      before execution)
+      before execution); the closure features are read from the candidate either way
 
     Returns
     -------
@@ -146,7 +152,9 @@ def feature_matrix(table, features='QM', source='try'):
     columns = []
     table = with_candidate_force_closure(table)
     for name in names:
-        candidate = source == 'candidate' and (name in METRIC_NAMES or name == 'force_closure')
+        # the closure features are the candidate's only (an executed grasp's are not recorded)
+        candidate = (source == 'candidate' and (name in METRIC_NAMES or name in CANDIDATE)) \
+            or name in CLOSURE_FEATURES
         column = f'cand_{name}' if candidate else name
         if column not in table.columns:
             raise InputError(f'try table has no column {column}')
@@ -158,10 +166,16 @@ def with_candidate_force_closure(table):
     """``table`` with a ``cand_force_closure`` column (1.0 / 0.0; NaN where the candidate's QC1
     is undefined) derived from ``cand_QC1`` when it has none: QC1 > 0 exactly when the origin is
     strictly inside the wrench hull (:func:`graspq_core.metrics.wrench_space.wrench_hull`)."""
-    if 'cand_force_closure' in table.columns or 'cand_QC1' not in table.columns:
+    if 'cand_QC1' not in table.columns:
         return table
     qc1 = pd.to_numeric(table['cand_QC1'], errors='coerce')
-    return table.assign(cand_force_closure=(qc1 > 0).astype(float).where(qc1.notna()))
+    derived = (qc1 > 0).astype(float).where(qc1.notna())
+    if 'cand_force_closure' in table.columns:   # recorded where known (older tables: NaN)
+        recorded = pd.to_numeric(table['cand_force_closure'], errors='coerce')
+        if recorded.notna().all():
+            return table
+        derived = recorded.where(recorded.notna(), derived)
+    return table.assign(cand_force_closure=derived)
 
 
 def average_grasps(table):

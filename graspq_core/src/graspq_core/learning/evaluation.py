@@ -276,6 +276,23 @@ def score_predictor(predictor, table):
     doc['single_metrics'] = accuracies
     doc['qc1_threshold'] = {'accuracy': accuracies.get('QC1', float('nan'))}
     doc['physics'] = physics_baseline(table)
+    # the ranking view: how the model orders the candidates of each case (ranking_eval)
+    from graspq_core.learning.ranking_eval import (calibration_error, clusters_of, reliability,
+                                                   score_orderings)
+    doc['binary']['ece'] = calibration_error(y, p_success)
+    doc['reliability'] = reliability(y, p_success)
+    clusters = clusters_of(table)
+    try:
+        scores = predictor.predict_success_proba(predictor.table_matrix(clusters))
+        ties = predictor.predict_ranking_score(predictor.table_matrix(clusters))
+        doc['ranking'] = score_orderings(clusters, scores + 1e-9 * ties)
+        doc['ranking']['ceiling'] = score_orderings(clusters, clusters['success_rate'])['top1']
+        rates = clusters.groupby('case')['success_rate']
+        multi = rates.size() >= 2
+        doc['ranking']['random'] = float(rates.mean()[multi].mean())
+        doc['ranking']['distinct_scores'] = int(len(np.unique(np.round(scores, 12))))
+    except InputError:
+        pass
     return doc
 
 
@@ -310,7 +327,8 @@ def compare_classifiers(table, how='objects', features='QM', source='try', targe
         if progress:
             progress(name)
         model, info = zoo.tune(name, X[train], y_all[train], folds, grid, seed=seed,
-                               gp_max_train=gp_max_train)
+                               gp_max_train=gp_max_train,
+                               features=datasets.feature_names(features))
         if not np.isfinite(info['cv_score']) and folds:
             cv = [np.mean(zoo.fit_quietly(zoo.clone_classifier(model), X[train][tr],
                                           y_all[train][tr]).predict(X[train][te])

@@ -133,7 +133,7 @@ class GraspSuccessPredictor(BaseEstimator):
             scoring = 'roc_auc_ovr' if self.scoring == 'roc_auc' and n_classes > 2 \
                 else self.scoring
             model, search = zoo.tune(name, X, y, folds, self.grid, scoring=scoring,
-                                     seed=self.seed)
+                                     seed=self.seed, features=self.features_)
             score = search['cv_score'] if np.isfinite(search['cv_score']) else -1.0
             if best is None or score > best[0]:
                 best = (score, name, model, search)
@@ -228,6 +228,24 @@ class GraspSuccessPredictor(BaseEstimator):
         classes = list(model.classes_)
         return proba[:, classes.index(1)] if 1 in classes else np.zeros(len(X))
 
+    def predict_ranking_score(self, X: Any) -> np.ndarray:
+        """(n,) float, the binary model's own (uncalibrated) probability of success: the order
+        the calibration keeps, without the ties an isotonic calibration's steps make. Sorting
+        by calibrated probability and then by this leaves no tie between distinct grasps that
+        the model tells apart."""
+        X = self.as_matrix(X)
+        model = self.models_['binary']
+        inner = getattr(model, 'calibrated_classifiers_', None)
+        if not inner:
+            return self._positive('binary', X)
+        scores = []
+        for calibrated in inner:
+            base = calibrated.estimator
+            classes = list(base.classes_)
+            proba = base.predict_proba(X)
+            scores.append(proba[:, classes.index(1)] if 1 in classes else np.zeros(len(X)))
+        return np.mean(scores, axis=0)
+
     def predict_success_proba(self, X: Any) -> np.ndarray:
         """(n,) float, calibrated probability that one try of each grasp holds."""
         return self._positive('binary', self.as_matrix(X))
@@ -263,13 +281,16 @@ class GraspSuccessPredictor(BaseEstimator):
         return np.asarray(CLASSES, dtype=object)[np.argmax(proba, axis=1)]
 
     def predict_grasps(self, X: Any, mode: str = 'two_step') -> list[dict[str, Any]]:
-        """Per grasp: dict ``label``, ``probabilities`` (class -> p) and ``success_probability``."""
+        """Per grasp: dict ``label``, ``probabilities`` (class -> p), ``success_probability``
+        and ``ranking_score`` (:meth:`predict_ranking_score`)."""
         X = self.as_matrix(X)
         proba = self.predict_proba(X, mode)
         success = self.predict_success_proba(X)
+        score = self.predict_ranking_score(X)
         return [{'label': CLASSES[int(np.argmax(p))],
                  'probabilities': {c: float(v) for c, v in zip(CLASSES, p)},
-                 'success_probability': float(s)} for p, s in zip(proba, success)]
+                 'success_probability': float(s), 'ranking_score': float(r)}
+                for p, s, r in zip(proba, success, score)]
 
     def score_table(self, table: pd.DataFrame) -> dict[str, Any]:
         """The ``graspq score`` document on a try table (:func:`evaluation.score_predictor`)."""

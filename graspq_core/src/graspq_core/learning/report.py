@@ -18,6 +18,7 @@ from sklearn.metrics import roc_auc_score
 from graspq_core.learning import datasets, evaluation, splits, zoo
 from graspq_core.constants import CLASSES, FAIL, METRIC_NAMES, SUCCESS
 from graspq_core.engine import progress as engine_progress
+from graspq_core.errors import InputError
 from graspq_core.labels import binary_labels
 from graspq_core.learning.persistence import _clean, _json_default
 from graspq_core.learning.predictor import GraspSuccessPredictor
@@ -305,12 +306,22 @@ def _comparison_section(report, target):
     return md
 
 
+def _has_signal(table, signal):
+    try:
+        datasets.feature_matrix(table.head(1), signal)
+    except InputError:
+        return False
+    return True
+
+
 def _ablation_section(report):
     o = report.options
     ablation = []
+    # the signals the executed grasps have (the closure features are the candidate's only)
+    signals = [s for s in datasets.SIGNALS if _has_signal(report.table, s)]
     for name in o['ablation_classifiers']:
         row = [name]
-        for signal in datasets.SIGNALS:
+        for signal in signals:
             r = evaluation.compare_classifiers(report.table, o['split'], signal,
                                                classifiers=(name,), grid=o['grid'],
                                                n_splits=min(o['n_splits'], 5),
@@ -319,7 +330,7 @@ def _ablation_section(report):
         ablation.append(row)
     report.results['ablation'] = ablation
     return ['## Input-signal ablation (binary test accuracy)', '',
-            markdown_table(['classifier'] + list(datasets.SIGNALS), ablation), '']
+            markdown_table(['classifier'] + signals, ablation), '']
 
 
 def _predictor_section(report):

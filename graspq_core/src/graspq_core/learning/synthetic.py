@@ -24,6 +24,7 @@ import pandas as pd
 
 from graspq_core.errors import InputError
 from graspq_core.constants import METRIC_NAMES as METRICS
+from graspq_core.datasets_io import CANDIDATE_EXTRA
 from graspq_core.labels import table_labels
 
 # thesis Table 4.3 P10 / P90, used to draw plausible values and to normalise
@@ -128,6 +129,8 @@ def synthetic_campaign(n_objects=6, hands=('barrett', 'sdh'), candidates_per_obj
                                 row['physics_success_rate'] = physics_rate
                             rows.append(row)
     table = pd.DataFrame(rows)
+    for name in CANDIDATE_EXTRA:   # not simulated: unknown, as in a table that predates them
+        table[f'cand_{name}'] = float('nan')
     table['cluster_label'] = table_labels(table, 'cluster_id')
     table['group_label'] = table_labels(table, 'group_id')
     return table

@@ -14,6 +14,10 @@ tree           decision tree, Gini, max depth 5
 svm            RBF SVM; probabilities by sigmoid calibration (3-fold)
 gp             Gaussian process classifier, squared-exponential kernel, marginal likelihood
 mlp            multi-layer perceptron, 17 hidden units, L2-regularised, early stopping
+hgb            gradient-boosted trees (scikit-learn's HistGradientBoostingClassifier; not
+               one of the thesis's): handles NaN itself, continuous scores
+hgb_monotone   the same, with monotone constraints where the physics says more is never
+               worse: QC1, QC2 (the wrench-space margins) and force closure rising
 =============  ==========================================================================
 
 The GP costs O(n^3) in the training tries; above :data:`GP_MAX_TRAIN` tries it is fitted on a
@@ -25,6 +29,7 @@ import warnings
 import numpy as np
 from sklearn.base import BaseEstimator, ClassifierMixin, clone
 from sklearn.calibration import CalibratedClassifierCV
+from sklearn.ensemble import HistGradientBoostingClassifier
 from sklearn.exceptions import ConvergenceWarning
 from sklearn.gaussian_process import GaussianProcessClassifier
 from sklearn.gaussian_process.kernels import RBF, ConstantKernel
@@ -41,7 +46,10 @@ from sklearn.tree import DecisionTreeClassifier
 
 from graspq_core.errors import InputError
 
-CLASSIFIERS = ('logreg', 'naive_bayes', 'knn', 'tree', 'svm', 'gp', 'mlp')
+CLASSIFIERS = ('logreg', 'naive_bayes', 'knn', 'tree', 'svm', 'gp', 'mlp', 'hgb',
+               'hgb_monotone')
+#: features whose larger values never make a grasp less likely to hold (hgb_monotone)
+MONOTONE_RISING = ('QC1', 'QC2', 'force_closure')
 GP_MAX_TRAIN = 800
 
 
@@ -91,11 +99,22 @@ def _estimator(name, seed):
     if name == 'mlp':
         return MLPClassifier(hidden_layer_sizes=(17,), alpha=1e-2, early_stopping=True,
                              max_iter=2000, random_state=seed)
+    if name in ('hgb', 'hgb_monotone'):
+        return HistGradientBoostingClassifier(learning_rate=0.05, max_iter=300, max_leaf_nodes=15,
+                                              min_samples_leaf=40, l2_regularization=1.0,
+                                              early_stopping=False, random_state=seed)
     raise InputError(f'unknown classifier {name!r}; choose from {", ".join(CLASSIFIERS)}')
 
 
-def make_classifier(name, seed=0):
-    """A fresh, unfitted pipeline ``impute -> scale -> <name>`` with the thesis's parameters."""
+def make_classifier(name, seed=0, features=()):
+    """A fresh, unfitted pipeline ``impute -> scale -> <name>`` with the thesis's parameters
+    (the gradient-boosted trees take NaN and any scale themselves: ``<name>`` alone; the
+    monotone one needs the ``features`` names its constraints are on)."""
+    if name in ('hgb', 'hgb_monotone'):
+        clf = _estimator(name, seed)
+        if name == 'hgb_monotone' and len(features):
+            clf.set_params(monotonic_cst=[1 if f in MONOTONE_RISING else 0 for f in features])
+        return Pipeline([('clf', clf)])
     return Pipeline([
         ('impute', SimpleImputer(strategy='median', keep_empty_features=True)),
         ('scale', StandardScaler()),
@@ -113,6 +132,10 @@ _GRIDS: dict[str, dict[str, list]] = {
             'clf__estimator__gamma': ['scale', 0.01, 0.1, 1.0]},
     'gp': {},  # kernel hyper-parameters come from the marginal likelihood
     'mlp': {'clf__alpha': [1e-2, 1e-3, 1e-1, 1.0], 'clf__hidden_layer_sizes': [(17,), (32, 16)]},
+    'hgb': {'clf__max_leaf_nodes': [15, 7, 31], 'clf__learning_rate': [0.05, 0.1],
+            'clf__min_samples_leaf': [40, 100]},
+    'hgb_monotone': {'clf__max_leaf_nodes': [15, 7, 31], 'clf__learning_rate': [0.05, 0.1],
+                     'clf__min_samples_leaf': [40, 100]},
 }
 _SMALL: dict[str, dict[str, list]] = {
     'logreg': {'clf__C': [1.0, 0.1]},
@@ -122,6 +145,8 @@ _SMALL: dict[str, dict[str, list]] = {
     'svm': {'clf__estimator__C': [1.0, 10.0]},
     'gp': {},
     'mlp': {'clf__alpha': [1e-2, 1.0]},
+    'hgb': {'clf__max_leaf_nodes': [15, 7]},
+    'hgb_monotone': {'clf__max_leaf_nodes': [15, 7]},
 }
 
 
@@ -145,7 +170,8 @@ def fit_quietly(estimator, X, y):
         return estimator.fit(X, y)
 
 
-def tune(name, X, y, folds, grid='full', scoring='accuracy', seed=0, gp_max_train=None):
+def tune(name, X, y, folds, grid='full', scoring='accuracy', seed=0, gp_max_train=None,
+         features=()):
     """Search a classifier's grid by cross-validation and refit the best on all of ``X``.
 
     Parameters
@@ -156,6 +182,7 @@ def tune(name, X, y, folds, grid='full', scoring='accuracy', seed=0, gp_max_trai
     grid : ``'full'``, ``'small'`` or ``'none'``
     scoring : sklearn scorer name
     gp_max_train : int or None, training subsample cap of the GP (default :data:`GP_MAX_TRAIN`)
+    features : the names of ``X``'s columns (for hgb_monotone's constraints)
 
     Returns
     -------
@@ -164,7 +191,7 @@ def tune(name, X, y, folds, grid='full', scoring='accuracy', seed=0, gp_max_trai
       nothing to search), ``cv_std`` and ``params`` (the chosen grid values)
     """
     grid_values = param_grid(name, grid)
-    pipeline = make_classifier(name, seed)
+    pipeline = make_classifier(name, seed, features)
     if name == 'gp' and gp_max_train:
         pipeline.set_params(clf__max_train=int(gp_max_train))
     if not grid_values or not folds:
