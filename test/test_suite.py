@@ -49,6 +49,11 @@ def test_rank_grasps_order_fields_and_markers(suite):
         assert g.evaluation.candidate.object_id == OBJECT and g.evaluation.candidate.hand == HAND
         assert g.evaluation.closure_status == 0 and g.evaluation.contacts
         assert math.isfinite(g.evaluation.metrics.qa1)
+        # what the closure tells beyond the metrics, for the predictor (closure/features.py)
+        from graspq_core.constants import CLOSURE_FEATURES
+        assert tuple(g.evaluation.feature_names) == CLOSURE_FEATURES
+        assert len(g.evaluation.feature_values) == len(CLOSURE_FEATURES)
+        assert g.evaluation.feature_values[0] == len(g.evaluation.contacts)   # n_contacts
         assert g.prediction.candidate_id == g.evaluation.candidate.id and g.prediction.model_id
         assert math.isclose(g.prediction.p_robust + g.prediction.p_fragile
                             + g.prediction.p_futile, 1.0, abs_tol=1e-6)

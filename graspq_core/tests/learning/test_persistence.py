@@ -153,3 +153,20 @@ def test_default_model(monkeypatch, tmp_path, saved):
         persistence.load_default_predictor()
     monkeypatch.setattr(persistence, 'default_model_path', lambda: saved[0])
     assert persistence.load_default_predictor().features_[0] == 'QA1'
+
+
+def test_a_gradient_boosted_model_round_trips_and_breaks_its_calibration_ties(tmp_path):
+    from graspq_core.learning.predictor import GraspSuccessPredictor
+    from graspq_core.learning.synthetic import synthetic_campaign
+    table = synthetic_campaign(n_objects=4, candidates_per_object=5, seed=1)
+    model = GraspSuccessPredictor(classifier='hgb', features='QFOG', source='candidate',
+                                  grid='none', n_splits=2, calibration='isotonic').fit(table)
+    save_model(model, str(tmp_path / 'm'))
+    loaded = load_model(str(tmp_path / 'm'))
+    X = model.table_matrix(table)
+    assert np.array_equal(model.predict_success_proba(X), loaded.predict_success_proba(X))
+    # isotonic calibration answers in steps; the model's own score orders within a step
+    p, score = loaded.predict_success_proba(X), loaded.predict_ranking_score(X)
+    distinct = len(np.unique(np.round(X, 12), axis=0))
+    assert len(np.unique(p)) < len(np.unique(score)) <= distinct
+    assert len(np.unique(score)) > 0.5 * distinct

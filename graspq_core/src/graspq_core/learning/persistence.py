@@ -37,6 +37,7 @@ TRUSTED_TYPES = (
     'numpy.dtype',
     'sklearn.calibration._CalibratedClassifier',
     'sklearn.calibration._SigmoidCalibration',
+    'sklearn.ensemble._hist_gradient_boosting.predictor.TreePredictor',
     'sklearn.gaussian_process._gpc._BinaryGaussianProcessClassifierLaplace',
     'sklearn.gaussian_process.kernels.ConstantKernel',
     'sklearn.gaussian_process.kernels.Product',

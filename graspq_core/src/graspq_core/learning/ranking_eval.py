@@ -127,7 +127,7 @@ def _lambdarank(train_clusters, X_train, seed):
                          * (RELEVANCE_LEVELS - 1)).astype(int)
     model = lightgbm.LGBMRanker(objective='lambdarank', n_estimators=300, learning_rate=0.05,
                                 num_leaves=15, min_child_samples=20, reg_lambda=1.0,
-                                random_state=seed, verbose=-1)
+                                random_state=seed, n_jobs=1, verbose=-1)
     model.fit(X_train[order], relevance, group=sizes)
     return model
 

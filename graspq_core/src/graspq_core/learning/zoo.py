@@ -100,7 +100,7 @@ def _estimator(name, seed):
         return MLPClassifier(hidden_layer_sizes=(17,), alpha=1e-2, early_stopping=True,
                              max_iter=2000, random_state=seed)
     if name in ('hgb', 'hgb_monotone'):
-        return HistGradientBoostingClassifier(learning_rate=0.05, max_iter=300, max_leaf_nodes=15,
+        return HistGradientBoostingClassifier(learning_rate=0.1, max_iter=150, max_leaf_nodes=15,
                                               min_samples_leaf=40, l2_regularization=1.0,
                                               early_stopping=False, random_state=seed)
     raise InputError(f'unknown classifier {name!r}; choose from {", ".join(CLASSIFIERS)}')
@@ -132,10 +132,8 @@ _GRIDS: dict[str, dict[str, list]] = {
             'clf__estimator__gamma': ['scale', 0.01, 0.1, 1.0]},
     'gp': {},  # kernel hyper-parameters come from the marginal likelihood
     'mlp': {'clf__alpha': [1e-2, 1e-3, 1e-1, 1.0], 'clf__hidden_layer_sizes': [(17,), (32, 16)]},
-    'hgb': {'clf__max_leaf_nodes': [15, 7, 31], 'clf__learning_rate': [0.05, 0.1],
-            'clf__min_samples_leaf': [40, 100]},
-    'hgb_monotone': {'clf__max_leaf_nodes': [15, 7, 31], 'clf__learning_rate': [0.05, 0.1],
-                     'clf__min_samples_leaf': [40, 100]},
+    'hgb': {'clf__max_leaf_nodes': [15, 7, 31], 'clf__min_samples_leaf': [40, 100]},
+    'hgb_monotone': {'clf__max_leaf_nodes': [15, 7, 31], 'clf__min_samples_leaf': [40, 100]},
 }
 _SMALL: dict[str, dict[str, list]] = {
     'logreg': {'clf__C': [1.0, 0.1]},
@@ -163,8 +161,12 @@ def param_grid(name, size='full'):
 
 
 def fit_quietly(estimator, X, y):
-    """Fit, silencing convergence warnings (MLP early stopping and GP optimiser bounds)."""
-    with warnings.catch_warnings():
+    """Fit, silencing convergence warnings (MLP early stopping and GP optimiser bounds), on one
+    OpenMP thread: the gradient-boosted trees' histograms then sum in one order (the same model
+    on any machine), and a busy machine's cores are not oversubscribed (their spin-waiting
+    threads made a small fit 20x slower at load 8 on 2 cores)."""
+    from threadpoolctl import threadpool_limits
+    with warnings.catch_warnings(), threadpool_limits(limits=1, user_api='openmp'):
         warnings.simplefilter('ignore', ConvergenceWarning)
         warnings.simplefilter('ignore', UserWarning)
         return estimator.fit(X, y)
