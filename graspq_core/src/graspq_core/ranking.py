@@ -139,7 +139,9 @@ class GraspPipeline:
         if object_pose is None:
             return candidates, 0
         if params.sampler == 'table':
-            clearance = min(float(clearance), float(params.support_margin))
+            # built support_margin clear of the stable pose's support; the settled resting pose
+            # the filter sees is tilted from it by a fraction of a millimetre
+            clearance = min(float(clearance), 0.5 * float(params.support_margin))
         keep = self.clear_of_support(obj, model, candidates, object_pose, clearance)
         return [c for c, k in zip(candidates, keep) if k], len(candidates) - sum(keep)
 
@@ -157,14 +159,18 @@ class GraspPipeline:
         from scipy.spatial.transform import Rotation
         rotations = Rotation.from_quat([c.pose.quaternion for c in candidates]).as_matrix() \
             if candidates else np.zeros((0, 3, 3))
-        positions = np.array([c.pose.position for c in candidates]).reshape(-1, 3) \
-            @ world[:3, :3].T + world[:3, 3]
-        quaternions = Rotation.from_matrix(world[:3, :3] @ rotations).as_quat() \
-            if candidates else np.zeros((0, 4))
         keep = []
         # a closure world's own hand: every closing restores the world's saved state first
         with closure_world(obj, hand) as closure:
             body, client = closure.mhand, closure.client
+            # pybullet places a base by its inertial frame, not the URDF frame of the pose: the
+            # Barrett's is 3.7 cm along +z, and the filter saw every hand that much too low
+            com = closure.hand_com
+            turned = world[:3, :3] @ rotations
+            positions = (np.array([c.pose.position for c in candidates]).reshape(-1, 3)
+                         @ world[:3, :3].T + world[:3, 3]) + turned @ com[:3, 3]
+            quaternions = Rotation.from_matrix(turned @ com[:3, :3]).as_quat() \
+                if candidates else np.zeros((0, 4))
             links = range(-1, pb.getNumJoints(body.body, physicsClientId=client))
             for c, position, quaternion in zip(candidates, positions, quaternions):
                 body.place(position, quaternion)

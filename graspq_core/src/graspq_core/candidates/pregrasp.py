@@ -90,7 +90,9 @@ class PreGraspFamily:
         self._lock = threading.Lock()   # one pybullet client: one thread at a time
         self._client = pb.connect(pb.DIRECT)
         from graspq_core.hands.bullet import HandBody
-        self._body = HandBody(hand, self._client)
+        # the shapes of the closure's hand (cylinders as meshes), so that "above the support"
+        # is what the closure and the support filter find
+        self._body = HandBody(hand, self._client, implicit_cylinder=False)
         self._tables = {}
         self.fixed = [] if self.spreads else [
             self._shape(f'preshape{k}', dict(p), np.nan, np.array([0.0, 1.0, 0.0]), None)

@@ -25,12 +25,17 @@ class HandBody:
     ----------
     hand : HandModel
     client : int, pybullet physics client id
+    implicit_cylinder : bool, URDF cylinders as exact cylinders (True) or as the convex meshes
+        the simulated world's hand has (False: the same shapes, to the millimetre, as the
+        closure and the executor)
     """
 
-    def __init__(self, hand, client):
+    def __init__(self, hand, client, implicit_cylinder=True):
+        flags = pb.URDF_USE_INERTIA_FROM_FILE | SELF_COLLISION
+        if implicit_cylinder:
+            flags |= pb.URDF_USE_IMPLICIT_CYLINDER
         body = pb.loadURDF(str(hand.urdf_path), useFixedBase=True, physicsClientId=client,
-                           flags=pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_USE_IMPLICIT_CYLINDER
-                           | SELF_COLLISION)
+                           flags=flags)
         self._attach(hand, body, client)
         exclude_pairs(self)
         friction = hand.friction
