@@ -110,3 +110,15 @@ def test_bad_table_settings_are_refused():
                 {'elevations': (2.0,)}, {'heights': (1.2,)}, {'sampler': 'magic'}):
         with pytest.raises(InputError):
             CandidateParams(**bad).validate()
+
+
+@pytest.mark.parametrize('object_id, hand_name', [('mug', 'sdh'), ('box', 'barrett')])
+def test_the_rankings_support_filter_keeps_every_table_candidate(object_id, hand_name):
+    """The filter and the sampler measure the same hand: none of its candidates is below."""
+    from graspq_core.ranking import GraspPipeline
+    from graspq_core.types import Pose
+    pipeline = GraspPipeline(tables=False)
+    with pipeline.reachability(object_id, hand_name) as checker:
+        pose = Pose.from_matrix(checker.world.resting_pose(0), 'world')
+    kept, below = pipeline.generate_counted(object_id, hand_name, 80, 0, pose)
+    assert below == 0 and len(kept) == 80
