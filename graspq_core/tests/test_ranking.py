@@ -46,7 +46,10 @@ def test_min_probability_filters(pipeline, predictor):
         pipeline.rank('box', 'barrett', predictor, max_grasps=1, min_success_probability=2.0)
 
 
-def test_support_filter_drops_hands_below_the_table(pipeline):
+def test_support_filter_drops_hands_below_the_table():
+    # the thesis sampler's hands come from every side (the table sampler's never go below)
+    from graspq_core.candidates import CandidateParams
+    pipeline = GraspPipeline(CandidateParams(sampler='thesis'))
     upright = Pose(np.array([0.5, 0.0, 0.3]), np.array([0.0, 0.0, 0.0, 1.0]), 'world')
     all_candidates, none_dropped = pipeline.generate_counted('box', 'barrett', 40, 3)
     kept, dropped = pipeline.generate_counted('box', 'barrett', 40, 3, object_pose=upright)

@@ -174,9 +174,16 @@ def relabel_bag(bag, out_bag, model=None, friction=FRICTION, cone_edges=CONE_EDG
     if model:
         from graspq_core.learning import load_model
         predictor = load_model(model)
+        from graspq_core.closure.features import features_of_record
+
+        def features(r):   # the closure features of the executed grasp, for a model using them
+            obj = pipeline.object(r.object_id, r.variant if r.variant in ('light', 'heavy')
+                                  else None)
+            return features_of_record(obj, pipeline.hand(r.hand), r)
         rows = [{**r.metrics, 'force_closure': r.force_closure, 'object_mass': r.object_mass,
                  'object_volume': r.object_volume, 'gravity_x': r.gravity[0],
-                 'gravity_y': r.gravity[1], 'gravity_z': r.gravity[2]} for r in new]
+                 'gravity_y': r.gravity[1], 'gravity_z': r.gravity[2], **features(r)}
+                for r in new]
         from graspq_core.ranking import GraspPipeline
         predictions = GraspPipeline.predict(predictor, rows)
     os.makedirs(os.path.dirname(os.path.abspath(out_bag)), exist_ok=True)

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from graspq_core.constants import CLASSES as CLASS_NAMES
+from graspq_core.constants import CLOSURE_FEATURES, CLASSES as CLASS_NAMES
 from graspq_core.constants import INDEPENDENT_METRICS, METRIC_NAMES
 from graspq_core.errors import InputError
 
@@ -76,7 +76,7 @@ def resolve_predictor(model=None):
     return load_model(str(model)), str(model)
 
 
-def predict_classes(predictor, table, obj):
+def predict_classes(predictor, table, obj, hand=None):
     """Predicted class and probabilities of candidate grasps.
 
     Parameters
@@ -84,6 +84,8 @@ def predict_classes(predictor, table, obj):
     predictor : fitted GraspSuccessPredictor
     table : pandas.DataFrame, candidate rows (metric columns ``QA1..QD2``)
     obj : ObjectModel, for the object features (volume m^3, mass kg)
+    hand : HandModel or None, for the closure features (rows with ``contacts`` and
+        ``joint_positions`` as candidate tables have them)
 
     Returns
     -------
@@ -101,6 +103,12 @@ def predict_classes(predictor, table, obj):
     features['object_volume'] = float(obj.volume)
     features['object_mass'] = float(obj.mass)
     features['gravity_x'], features['gravity_y'], features['gravity_z'] = 0.0, 0.0, -1.0
+    if hand is not None and len(table):   # the closure features, from the rows' contacts
+        from graspq_core.closure.features import features_of_row
+        rows = [features_of_row(hand, row, np.array([0.0, 0.0, -1.0]), obj.center,
+                                obj.distance_max) for row in table.to_dict('records')]
+        for name in CLOSURE_FEATURES:
+            features[name] = [r[name] for r in rows]
     if len(features) == 0:
         return np.zeros(0, dtype=object), np.zeros((0, 3))
     proba = predictor.predict_proba(features)
@@ -140,7 +148,7 @@ def _hand_on_object(hand, object_name, obj, out, params, seed, jobs, predictor, 
                  'in_collision': int((status == 'in_collision').sum()),
                  'no_contact': int((status == 'no_contact').sum()),
                  'with_contact': len(ok), 'force_closure': int(fc.sum())}
-    labels, proba = predict_classes(predictor, ok, obj)
+    labels, proba = predict_classes(predictor, ok, obj, hand)
     part = ok[['candidate_id'] + [m for m in METRIC_NAMES if m in ok.columns]].copy()
     part.insert(0, 'object_id', obj.id)
     part.insert(0, 'hand', hand.name)

@@ -28,8 +28,8 @@ import numpy as np
 
 from graspq_core.constants import CLOSURE_FEATURES
 
-__all__ = ['CLOSURE_FEATURES', 'closure_features', 'features_of_closure', 'features_of_row',
-           'link_kinds']
+__all__ = ['CLOSURE_FEATURES', 'closure_features', 'features_of_closure', 'features_of_record',
+           'features_of_row', 'link_kinds']
 
 
 
@@ -108,6 +108,18 @@ def features_of_row(hand, row, gravity, center, size):
     pose[:3, :3] = Rotation.from_quat([float(row[f'pose_q{k}']) for k in 'xyzw']).as_matrix()
     return closure_features(hand, [c['point'] for c in contacts], [c['link'] for c in contacts],
                             pose, list(joints), list(joints.values()), gravity, center, size)
+
+
+def features_of_record(obj, hand, record):
+    """:func:`closure_features` of an executed try (types.ExperimentalGrasp: contacts in the
+    object frame, hand and true object poses in the world frame, its gravity)."""
+    if not record.contacts:
+        return dict.fromkeys(CLOSURE_FEATURES, float('nan'))
+    hand_pose = np.linalg.inv(record.true_object_pose.matrix()) @ record.hand_pose.matrix()
+    return closure_features(hand, [c.point for c in record.contacts],
+                            [c.link for c in record.contacts], hand_pose, record.joint_names,
+                            record.joint_positions if record.joint_positions is not None else [],
+                            record.gravity, obj.center, obj.distance_max)
 
 
 def features_of_closure(obj, hand, result, gravity):
