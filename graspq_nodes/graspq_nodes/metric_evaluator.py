@@ -9,6 +9,10 @@ A request is checked whole before any closure runs: one malformed candidate (NaN
 pose, a hand pose far from the object, unknown hand or joints, another object) answers
 ``success = false`` naming it. The closures run in blocks and stop when the request's deadline
 passes, its caller goes away or the node stops.
+
+Closings are a function of their inputs, so a closing this process made before (for any request,
+published set or candidate id) is answered from the process's closure cache
+(graspq_core.closure.cache, bounded); the answer's message says how many were.
 """
 
 from graspq_msgs.msg import ExperimentalGrasp, GraspCandidateArray, GraspEvaluationArray
@@ -96,8 +100,10 @@ class MetricEvaluator(GuardedNode):
         response.evaluations = [cv.evaluation_to_msg(msg, r, stamp)
                                 for msg, r in zip(request.candidates, results)]
         ok = sum(e.closure_status == 0 for e in response.evaluations)
+        cached = sum(bool(r.info.get('cached')) for r in results)
         response.success = True
-        response.message = f'{ok} of {len(response.evaluations)} candidates closed on the object'
+        response.message = (f'{ok} of {len(response.evaluations)} candidates closed on the object'
+                            f' ({cached} closings from the closure cache)')
         return response
 
     def _on_candidates(self, msg):

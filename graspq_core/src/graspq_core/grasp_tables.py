@@ -13,7 +13,8 @@ Key (:func:`table_key`): the mesh hash, object id (candidate ids carry the id) a
 collision settings, a digest of the hand's files (hand.yaml, hand.urdf), the candidate parameters
 and seed, the simulation settings (:func:`graspq_core.simulation.config.load_config`), and a
 digest of the source of the code that makes a closure (closure/, simulation/, hands/, metrics/,
-candidates.py, objects/collision.py); a change in any of them gives another key, so a stale
+candidates/, objects/collision.py and model.py:
+:data:`graspq_core.closure.cache.CODE`); a change in any of them gives another key, so a stale
 table is never read. Tables live in ``cache_dir()/tables/<key>.npz`` (numpy
 arrays only, no pickle), written atomically; the last few are also kept in memory.
 docs/objects-and-candidates.md, "Grasp tables".
@@ -25,13 +26,12 @@ import os
 import tempfile
 import threading
 from dataclasses import asdict
-from functools import lru_cache
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from graspq_core.caching import BoundedCache
+from graspq_core.closure.cache import code_digest, config_digest, hand_digest, mesh_digest
 from graspq_core.constants import METRIC_NAMES
 from graspq_core.engine import as_choice, default_jobs, make_engine
 from graspq_core.errors import InputError
@@ -42,7 +42,6 @@ FORMAT = 3
 PARALLEL_MIN = 24
 #: Candidates per pool task.
 CHUNK = 8
-_CODE = ('closure', 'simulation', 'hands', 'metrics', 'candidates', 'objects/collision.py')
 _TABLES = BoundedCache(16)          # key -> GraspTable
 _ENGINES = BoundedCache(2, on_evict=lambda engine: engine.close())
 _LOCK = threading.Lock()
@@ -56,31 +55,6 @@ def tables_dir():
     return path
 
 
-@lru_cache(maxsize=1)
-def code_digest():
-    """A digest of the source files a closure depends on (computed once per process)."""
-    root = Path(__file__).parent
-    digest = hashlib.sha1()
-    for item in _CODE:
-        path = root / item
-        files = sorted(path.rglob('*.py')) if path.is_dir() else [path]
-        for f in files:
-            digest.update(str(f.relative_to(root)).encode())
-            digest.update(f.read_bytes())
-    return digest.hexdigest()[:12]
-
-
-def hand_digest(hand):
-    """A digest of a hand's description files (hand.yaml and hand.urdf of its folder)."""
-    folder = Path(hand.urdf_path).parent
-    digest = hashlib.sha1(hand.name.encode())
-    for name in ('hand.yaml', 'hand.urdf'):
-        path = folder / name
-        if path.exists():
-            digest.update(path.read_bytes())
-    return digest.hexdigest()[:12]
-
-
 def table_key(obj, hand, params, seed):
     """The key of the table of an object, a hand and candidate settings.
 
@@ -92,16 +66,14 @@ def table_key(obj, hand, params, seed):
     -------
     str, 16 hex digits
     """
-    from graspq_core.objects.cache import mesh_key
     from graspq_core.objects.collision import DEFAULT_SETTINGS
-    from graspq_core.simulation.config import load_config
     collision = obj.collision_settings or DEFAULT_SETTINGS
     text = json.dumps({
-        'format': FORMAT, 'mesh': mesh_key(obj.mesh), 'object_id': obj.id,
+        'format': FORMAT, 'mesh': mesh_digest(obj), 'object_id': obj.id,
         'mass': round(float(obj.mass), 9), 'collision': collision.key(),
         'hand': hand_digest(hand),
         'params': {k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(params).items()},
-        'seed': int(seed), 'simulation': load_config(), 'code': code_digest()},
+        'seed': int(seed), 'simulation': config_digest(), 'code': code_digest()},
         sort_keys=True, default=float)
     return hashlib.sha1(text.encode()).hexdigest()[:16]
 
@@ -203,14 +175,13 @@ def close_many(obj, hand, candidates, orientation_id=0, jobs=None, engine=None):
     list of closure.ClosureResult, in candidate order
     """
     from graspq_core.closure import close_candidate
-    from graspq_core.objects.cache import mesh_key
     choice = as_choice(engine)
     if choice.name == 'local':
         jobs = default_jobs(jobs)
         if jobs == 1 or len(candidates) < PARALLEL_MIN:
             return [close_candidate(obj, hand, c, orientation_id) for c in candidates]
     _ = obj.collision  # build (or read) the collision geometry once, before the workers need it
-    key = (mesh_key(obj.mesh), obj.id, hand_digest(hand), str(hand.urdf_path.parent), jobs,
+    key = (mesh_digest(obj), obj.id, hand_digest(hand), str(hand.urdf_path.parent), jobs,
            choice)
     with _LOCK:
         engine = _ENGINES.get(key, lambda: make_engine(choice, jobs, initializer=_init_worker,
@@ -237,11 +208,23 @@ def closures(table, obj, hand, candidates, orientation_id=0, jobs=None, save=Tru
     -------
     list of closure.ClosureResult (the table's own objects: copy before changing them)
     """
+    from graspq_core.closure.cache import CLOSURES, closure_key
     o = int(orientation_id)
     with table.lock:
         todo = table.missing(candidates, o)
         if todo:
-            for c, r in zip(todo, close_many(obj, hand, todo, o, jobs, engine)):
+            # the process's closures (the evaluator's path) first: a closing is a function of
+            # its inputs, so one made elsewhere for the same inputs is this one
+            keys = [closure_key(obj, hand, c, o) for c in todo]
+            found = [CLOSURES.get(k) for k in keys]
+            new = [c for c, r in zip(todo, found) if r is None]
+            closed = iter(close_many(obj, hand, new, o, jobs, engine) if new else ())
+            for c, k, r in zip(todo, keys, found):
+                if r is None:
+                    r = next(closed)
+                    CLOSURES.put(k, r)
+                else:
+                    r.info.pop('cached')   # in the table it is a closure like the others
                 table.results[(c.id, o)] = r
             if save:
                 table.save()

@@ -215,15 +215,23 @@ class GraspPipeline:
     def evaluate(self, object_id: str, candidates: Sequence['Candidate'], friction: float = 0.0,
                  orientation_id: int = 0) -> list['ClosureResult']:
         """Close each candidate's hand on the object resting in stable pose ``orientation_id``
-        (:func:`graspq_core.closure.close_candidate`). Returns list[closure.ClosureResult]."""
+        (:func:`graspq_core.closure.close_candidate`). Returns list[closure.ClosureResult].
+
+        With :attr:`tables`, closures are answered from the process's closure cache
+        (:mod:`graspq_core.closure.cache`) when it holds the same closing, and kept there.
+        ``friction`` (0: the hand's) other than the hand's own re-evaluates the metrics of the
+        closed grasp with it; the closure's metrics are those of the hand's friction already.
+        """
         from graspq_core.closure import ClosureResult, close_candidate
+        from graspq_core.closure.cache import close_cached
         obj = self.object(object_id)
         results = []
         for candidate in candidates:
             try:
                 hand = self.hand(candidate.hand)
-                result = close_candidate(obj, hand, candidate, orientation_id)
-                if friction and result.status == 'ok':
+                result = (close_cached(obj, hand, candidate, orientation_id) if self.tables
+                          else close_candidate(obj, hand, candidate, orientation_id))
+                if friction and float(friction) != hand.friction and result.status == 'ok':
                     assert result.grasp is not None  # a closure that is 'ok' has its grasp
                     evaluated = evaluate_contacts(obj, hand, result.grasp.contacts,
                                                   result.grasp.joints, friction)

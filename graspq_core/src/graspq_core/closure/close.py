@@ -229,10 +229,14 @@ def close_candidate(obj: 'ObjectModel', hand: 'HandModel | str', candidate: 'Can
     (the object may have moved); ``info`` has the closing's stages, 'steps', 'moved' (m the
     object moved while closing), 'orientation_id' and, when in collision, 'with'
     """
-    hand = load_hand(hand)
+    hand = load_hand(hand)   # resolved once here; everything below takes the HandModel
     if world is None:
-        with closure_world(obj, hand, config) as world:
-            return close_candidate(obj, hand, candidate, orientation_id, world, config, metrics)
+        with closure_world(obj, hand, config) as lent:
+            return _close(obj, hand, candidate, orientation_id, lent, metrics)
+    return _close(obj, hand, candidate, orientation_id, world, metrics)
+
+
+def _close(obj, hand, candidate, orientation_id, world, metrics):
     settings = ClosureSettings.from_config(world.cfg)
     pose = candidate.pose
     if getattr(pose, 'frame_id', 'object') not in ('object', 'world'):
