@@ -92,3 +92,30 @@ def test_scan_mesh_is_dense_closed_and_noisy():
     assert np.allclose(mesh.extents, [0.0705, 0.0705, 0.2405], atol=0.002)
     with pytest.raises(InputError, match='kind'):
         scan_mesh('teapot')
+
+
+def test_resting_poses_of_a_detailed_mesh_come_from_bounded_geometry():
+    from graspq_core.objects import load_object
+    assert load_object('bottle').resting_geometry()[1] == 'mesh'    # built-ins: as before
+    # many faces, a small hull: the hull itself, the same poses as the full mesh
+    box = trimesh.creation.box((0.06, 0.08, 0.12))
+    for _ in range(5):
+        box = box.subdivide()
+    assert len(box.faces) > 4000
+    obj = make_object(box, mass=0.2, id='fine_box')
+    geometry, what = obj.resting_geometry()
+    assert what == 'hull' and len(geometry.faces) <= 4000
+    _, full = trimesh.poses.compute_stable_poses(box, center_mass=obj.center_of_mass, sigma=0.0,
+                                                 n_samples=1)
+    assert np.allclose(sorted(p for _, p in obj.stable_poses()), sorted(full))
+    # many faces and a large hull: the hull of the static collision mesh
+    ball = make_object(detailed_sphere(5000), mass=0.1, id='fine_ball')
+    geometry, what = ball.resting_geometry()
+    assert what == 'collision' and len(geometry.faces) <= 4000
+    poses = ball.stable_poses()
+    assert len(poses) <= len(geometry.faces)
+    assert np.isclose(sum(p for _, p in poses), 1.0)
+    for matrix, _ in poses[:5]:   # the mesh itself rests on the table, its COM above the origin
+        placed = ball.mesh.vertices @ matrix[:3, :3].T + matrix[:3, 3]
+        assert abs(placed[:, 2].min()) < 1e-12
+        assert np.allclose((matrix[:3, :3] @ ball.center_of_mass + matrix[:3, 3])[:2], 0.0)

@@ -136,8 +136,10 @@ class ObjectModel:
         Returns
         -------
         list of ((4, 4) float, float): transform world <- object that puts the object on the
-        plane z = 0 with its centre of mass above the world origin, and the probability of
-        landing in that pose (quasi-static, from trimesh's ``compute_stable_poses``).
+        plane z = 0 (the mesh's lowest vertex) with its centre of mass above the world origin,
+        and the probability of landing in that pose (quasi-static, from trimesh's
+        ``compute_stable_poses`` on the hull of :meth:`resting_geometry`: a detailed mesh's
+        from its bounded collision geometry).
         """
         kept: list[Any] = []
         ups: list[Any] = []
@@ -154,11 +156,43 @@ class ObjectModel:
     @cached_property
     def _stable_poses(self):
         # Keyed by geometry: the light and heavy variants (uniform density) share their poses.
-        return _STABLE_POSES.get(cache.mesh_key(self.mesh), self._compute_stable_poses)
+        key = cache.mesh_key(self.mesh)
+        if len(self.mesh.faces) > self._collision_settings.max_faces:
+            key += f':{self._collision_settings.key()}'   # may come from the collision mesh
+        return _STABLE_POSES.get(key, self._compute_stable_poses)
+
+    @property
+    def _collision_settings(self):
+        from graspq_core.objects.collision import DEFAULT_SETTINGS
+        return self.collision_settings or DEFAULT_SETTINGS
+
+    def resting_geometry(self):
+        """(mesh, what): the mesh whose convex hull the stable poses are computed on.
+
+        trimesh's ``compute_stable_poses`` builds a topple graph over every face of the convex
+        hull, which costs seconds per thousand faces (32 of 39 s of ``graspq generate`` on an
+        80k-face convex mesh). So: the mesh itself when it has at most the collision settings'
+        ``max_faces`` faces (every built-in object: unchanged); else its convex hull when that
+        has at most ``max_faces`` faces (the same poses, e.g. a concave scan); else the convex
+        hull of the bounded static collision mesh (:attr:`collision`, within its ``tolerance``
+        of the mesh), as long as the centre of mass lies inside it (else the full hull).
+        ``what`` is 'mesh', 'hull' or 'collision'.
+        """
+        limit = int(self._collision_settings.max_faces)
+        if len(self.mesh.faces) <= limit:
+            return self.mesh, 'mesh'
+        hull = self.mesh.convex_hull
+        if len(hull.faces) <= limit:
+            return hull, 'hull'
+        static = self.collision.static_mesh.convex_hull
+        inside = np.all(np.einsum('ij,ij->i', self.center_of_mass - static.triangles_center,
+                                  static.face_normals) < 0)
+        return (static, 'collision') if inside else (hull, 'hull')
 
     def _compute_stable_poses(self):
+        mesh, _ = self.resting_geometry()
         transforms, probabilities = trimesh.poses.compute_stable_poses(
-            self.mesh, center_mass=self.center_of_mass, sigma=0.0, n_samples=1)
+            mesh, center_mass=self.center_of_mass, sigma=0.0, n_samples=1)
         poses = []
         for matrix, probability in zip(transforms, probabilities):
             matrix = np.array(matrix, dtype=float)
