@@ -26,6 +26,7 @@ BENCHES = {
     'sampler': 'sampler',
     'soak': 'soak',
     'ros-backend': 'ros_backend',
+    'startup': 'startup',
 }
 #: Benchmarks ``make bench`` leaves out (they run for long); run them by name.
 MANUAL = ('soak', 'ros-backend', 'sampler')

@@ -56,3 +56,10 @@ def try_id(cluster, try_index):
 #: the candidate samplers (graspq_core.candidates): ``table`` (an object resting on a support, the
 #: default) and ``thesis`` (the thesis's approach rays, section 3.4)
 SAMPLERS = ('table', 'thesis')
+
+#: how a test split is held out (graspq_core.learning.splits.SPLITS, spelled here so that the
+#: ``graspq`` parser names them without importing scikit-learn)
+SPLITS = ('random', 'clusters', 'groups', 'objects', 'hand')
+#: the weights of every built-in object (graspq_core.objects.library.VARIANTS, spelled here so
+#: that the parser names them without importing trimesh)
+VARIANTS = ('light', 'heavy')

@@ -5,7 +5,16 @@ import json
 
 from graspq_core.cli import object_options
 from graspq_core.engine import add_engine_arguments, engine_choice
-from graspq_core.hands import list_hands, load_hand
+
+
+def list_hands():
+    from graspq_core.hands import list_hands as names   # when a subcommand runs: numpy, yaml
+    return names()
+
+
+def load_hand(name):
+    from graspq_core.hands import load_hand as load
+    return load(name)
 
 
 def _list(args):

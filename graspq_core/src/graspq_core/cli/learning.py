@@ -3,7 +3,7 @@
 import json
 import sys
 
-from graspq_core.learning.splits import SPLITS
+from graspq_core.constants import SPLITS
 
 
 def _load_tries(paths):

@@ -2,20 +2,24 @@
 
 import json
 
-import numpy as np
-
 from graspq_core.cli import object_options
-from graspq_core.objects import BUILTINS, VARIANTS, list_objects, load_object
+from graspq_core.constants import VARIANTS
+
+
+def _catalogue():
+    """The built-in objects' rows (graspq_core.objects.library.catalogue): the shipped copy, read
+    without building a mesh (trimesh and 48 meshes took 3 s); built when the file is missing."""
+    from pathlib import Path
+    path = Path(__file__).resolve().parent.parent / 'data' / 'objects.json'
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        from graspq_core.objects.library import catalogue
+        return catalogue()
 
 
 def _list(args):
-    rows = []
-    for object_id in list_objects():
-        light, heavy = (load_object(object_id, variant) for variant in VARIANTS)
-        rows.append({'id': object_id, 'description': BUILTINS[object_id].description,
-                     'extents': [round(x, 4) for x in light.extents.tolist()],
-                     'size_class': light.size_class, 'volume': light.volume,
-                     'mass_light': light.mass, 'mass_heavy': heavy.mass})
+    rows = _catalogue()
     if args.json:
         print(json.dumps(rows))
         return 0
@@ -28,6 +32,9 @@ def _list(args):
 
 
 def _show(args):
+    import numpy as np
+
+    from graspq_core.objects import load_object
     obj = load_object(args.object, variant=args.variant, scale=args.scale,
                       **object_options.mass_options(args))
     info = obj.summary()

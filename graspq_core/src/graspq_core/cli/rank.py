@@ -4,13 +4,13 @@ service."""
 import json
 import math
 
-import numpy as np
-
 from graspq_core.cli import object_options
 from graspq_core.errors import InputError
 
 
 def _pose(text):
+    import numpy as np
+
     from graspq_core.types import Pose
     try:
         values = [float(v) for v in text.split(',')]

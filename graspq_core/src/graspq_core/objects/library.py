@@ -187,3 +187,33 @@ def load_object(name: 'str | os.PathLike[str]', variant: str | None = None,
     return make_object(mesh, mass=mass, density=density, id=Path(name).stem, variant='custom',
                        source=str(Path(name).resolve()), description=f'user mesh {Path(name).name}',
                        repairs=repairs)
+
+
+#: The shipped table of :func:`catalogue` (``graspq objects list`` reads it instead of building
+#: 48 meshes; ``tests/test_objects.py`` checks it against the library).
+CATALOGUE_PATH = Path(__file__).resolve().parent.parent / 'data' / 'objects.json'
+
+
+def catalogue():
+    """One row per built-in object, as ``graspq objects list`` shows them, computed from the
+    meshes: id, description, extents (m, 4 decimals), size_class, volume (m^3), mass_light,
+    mass_heavy (kg).
+
+    Regenerate the shipped copy after changing the catalogue::
+
+        python -c "from graspq_core.objects.library import write_catalogue; write_catalogue()"
+    """
+    rows = []
+    for object_id in list_objects():
+        light, heavy = (load_object(object_id, variant) for variant in VARIANTS)
+        rows.append({'id': object_id, 'description': BUILTINS[object_id].description,
+                     'extents': [round(x, 4) for x in light.extents.tolist()],
+                     'size_class': light.size_class, 'volume': light.volume,
+                     'mass_light': light.mass, 'mass_heavy': heavy.mass})
+    return rows
+
+
+def write_catalogue(path=CATALOGUE_PATH):
+    """Write :func:`catalogue` to ``path`` (JSON, floats exact)."""
+    import json
+    Path(path).write_text(json.dumps(catalogue(), indent=1) + '\n')
