@@ -69,14 +69,23 @@ FIELDS = ('sampler', 'max_candidates', 'up', 'standoffs', 'support_margin', 'pre
 
 def surface_points(obj):
     """(n, 3) float, m: points on the object's surface in its frame (vertices and an even
-    sample, the same for the same mesh), kept on the object."""
+    sample, the same for the same mesh), kept on the object.
+
+    The vertices are the mesh's when it has at most the collision settings' ``max_faces``
+    faces (every built-in object), else those of its bounded static collision mesh (within the
+    settings' ``tolerance``, 1 mm): every candidate scans all the points, which took 10 s of
+    ``graspq generate`` on an 80k-face mesh. The even sample is always of the mesh itself."""
     cached = getattr(obj, '_table_surface_points', None)
     if cached is not None:
         return cached
     import trimesh
+    from graspq_core.objects.collision import DEFAULT_SETTINGS
+    settings = getattr(obj, 'collision_settings', None) or DEFAULT_SETTINGS
+    vertices = obj.mesh.vertices if len(obj.mesh.faces) <= settings.max_faces \
+        else obj.collision.static_mesh.vertices
     with MESH_LOCK:
         sampled, _ = trimesh.sample.sample_surface(obj.mesh, SURFACE_POINTS, seed=0)
-        points = np.concatenate([np.asarray(obj.mesh.vertices, float), sampled])
+        points = np.concatenate([np.asarray(vertices, float), sampled])
     obj._table_surface_points = points
     return points
 

@@ -84,10 +84,13 @@ def closure_world(obj: 'ObjectModel', hand: 'HandModel',
     obj : ObjectModel; hand : HandModel or name
     config : simulation config Section, dict of overrides or None (the defaults)
     """
+    from graspq_core.closure.cache import object_digest
     from graspq_core.simulation.world import World
     hand = load_hand(hand)
-    key = (getattr(obj, 'id', ''), getattr(obj, 'variant', ''), float(obj.mass),
-           str(obj.collision_path), str(hand.urdf_path), repr(config))
+    # the mesh by its digest (computed once per object), not by collision_path: that writes
+    # the whole mesh to an OBJ file, seconds for a scan the world never loads
+    key = (getattr(obj, 'id', ''), getattr(obj, 'variant', ''), object_digest(obj),
+           str(hand.urdf_path), repr(config))
     return WORLDS.borrow(key, lambda: World.create(obj, hand, config, arm=False))
 
 
