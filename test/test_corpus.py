@@ -37,11 +37,18 @@ def case_ids(kind):
 
 # --- messages -------------------------------------------------------------------------------------
 
+#: The evaluator's note of how many closings its closure cache answered: it depends on what the
+#: node served before, not on the request.
+CACHE_NOTE = re.compile(r' \(\d+ closings from the closure cache\)$')
+
+
 def canon(x):
-    """A comparable form of a message: nested tuples, NaN made equal, header stamps left out."""
+    """A comparable form of a message: nested tuples, NaN made equal, header stamps and the
+    evaluator's closure cache note left out."""
     if hasattr(x, 'get_fields_and_field_types'):
-        return tuple((f, canon(getattr(x, f))) for f in x.get_fields_and_field_types()
-                     if f != 'stamp')
+        return tuple((f, canon(getattr(x, f)) if f != 'message' or not isinstance(
+            getattr(x, f), str) else CACHE_NOTE.sub('', getattr(x, f)))
+            for f in x.get_fields_and_field_types() if f != 'stamp')
     if isinstance(x, (list, tuple, array.array)) or type(x).__name__ == 'ndarray':
         return tuple(canon(v) for v in x)
     if isinstance(x, float) and math.isnan(x):

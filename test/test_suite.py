@@ -149,6 +149,35 @@ def test_the_evaluator_closes_in_the_resting_pose_nearest_the_given_object_pose(
     assert evaluate(lying) != evaluate(None)    # pose 0 (standing) closes otherwise
 
 
+def test_a_repeated_evaluation_is_answered_from_the_closure_cache(suite):
+    """EvaluateGrasps asked twice for the same candidates answers the same evaluations, field for
+    field; the second time every closing comes from the evaluator's closure cache."""
+    from builtin_interfaces.msg import Time
+    node = suite['node']
+    upright = resting_pose(OBJECT, 0.45, 0.05)
+    candidates = list(call(node, GenerateCandidates, '/graspq/generate_candidates',
+                           GenerateCandidates.Request(object_id=OBJECT, hand=HAND,
+                                                      max_candidates=24, seed=23, quiet=True,
+                                                      object_pose=upright), 60)
+                      .candidates.candidates)
+    assert candidates
+    request = EvaluateGrasps.Request(object_id=OBJECT, candidates=candidates,
+                                     object_pose=upright)
+    answers = [call(node, EvaluateGrasps, '/graspq/evaluate_grasps', request, 120)
+               for _ in range(2)]
+    assert all(a.success for a in answers), [a.message for a in answers]
+    assert answers[1].message.endswith(f'({len(candidates)} closings from the closure cache)')
+
+    def fields(evaluation):
+        for header in (evaluation.header, evaluation.joints.header):
+            header.stamp = Time()   # the time of the answer
+        return repr(evaluation)     # every field (a NaN metric equals itself; CDR padding varies)
+
+    first, second = ([fields(e) for e in a.evaluations] for a in answers)
+    assert len(first) == len(candidates) and first == second
+    assert any(e.closure_status == 0 for e in answers[1].evaluations)
+
+
 def _metric_rows(evaluations):
     fields = ('qa1', 'qa2', 'qa3', 'qb1', 'qb2', 'qb3', 'qc1', 'qc2', 'qd1', 'qd2')
     # repr: exact, and a NaN metric equals itself

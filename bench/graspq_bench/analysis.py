@@ -70,7 +70,15 @@ def run(args):
     cores = os.cpu_count() or 1
     figures.update(closure_s=per_closure, closures_timed=count, cores=cores)
     if per_closure is not None:
-        figures['thesis_sensitivity_h'] = THESIS_VARIATIONS * per_closure / cores / 3600
+        # one process measured; the cores figure divides it (linear scaling assumed)
+        figures['thesis_sensitivity_h_one_process'] = THESIS_VARIATIONS * per_closure / 3600
+        figures['thesis_sensitivity_h_projected'] = THESIS_VARIATIONS * per_closure / cores / 3600
+    figures.update({
+        'load_average_1min': os.getloadavg()[0],
+        'includes': 'the analysis functions on a synthetic table of the thesis size; closures of '
+                    'perturbed poses in one process (the first closing, world creation, untimed)',
+        'leaves_out': 'reading the campaign tables and writing the report; the cores figure of '
+                      'the sensitivity is projected, not measured'})
     if args.json:
         print(json.dumps(figures))
     else:
@@ -80,7 +88,11 @@ def run(args):
         if per_closure is None:
             print('closure pipeline unavailable: no sensitivity figure', file=sys.stderr)
         else:
-            print(f'sensitivity: {1e3 * per_closure:.1f} ms per closure ({count} timed); '
-                  f'thesis-sized run ({THESIS_VARIATIONS} variations) on {cores} cores: '
-                  f'{figures["thesis_sensitivity_h"]:.1f} h')
+            print(f'sensitivity: {1e3 * per_closure:.1f} ms per closure ({count} timed, one '
+                  f'process); thesis-sized run ({THESIS_VARIATIONS} variations): '
+                  f'{figures["thesis_sensitivity_h_one_process"]:.1f} h in one process, projected '
+                  f'to {cores} cores (not measured) '
+                  f'{figures["thesis_sensitivity_h_projected"]:.1f} h')
+        print(f'1-min load {figures["load_average_1min"]:.1f}; includes: {figures["includes"]}; '
+              f'leaves out: {figures["leaves_out"]}')
     return 0

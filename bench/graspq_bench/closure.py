@@ -1,8 +1,15 @@
 """``graspq bench closure``: closed candidates per second on one core.
 
-Without options: Barrett and SDH on the bottle (Table 4.2 defaults, seed 0), target at least 50
-candidates per second per core; candidates are closed in turn until the time budget runs out
-(the first closing, which loads the meshes, is not timed).
+Without options: Barrett and SDH on the bottle, target at least 50 candidates per second per
+core, two figures each:
+
+* ``graspq generate`` (the path users run: :func:`graspq_core.candidate_table.generate_table`,
+  one job): loading the object and hand, the resting pose, generating the candidates for it,
+  closing, metrics and the CSV, in a fresh cache folder (cold: the collision geometry and the
+  closure world are made in the timed call), ``--candidates`` candidates;
+* the bare loop: candidates generated once (untimed), then ``close_candidate`` in resting pose
+  0 until the time budget runs out, the first closing (world creation) untimed: the closing
+  alone.
 
 ``--faces 320,5000,80000``: closure cost against mesh detail (issue 16). For each face count, a
 sphere of radius 4 cm (the icosphere with the nearest face count) and, with ``--scan``, the
@@ -16,9 +23,13 @@ candidates (seed 0), closed on one core:
 * the one-off cost of building the collision geometry (in a fresh cache directory);
 * per metric, how far the simplified closure's metrics are from the detailed closure's for the
   candidates both close (normalised values, median / p90 / max of the absolute difference), and
-  how often statuses and force closure agree.
+  how often statuses and force closure agree;
+* ``graspq generate`` on the mesh saved as an OBJ file, cold (a fresh cache folder: collision
+  geometry, resting poses, the closure world, candidates, closures, metrics and CSV all in the
+  timed call; one job), ``--candidates`` candidates: the rate a user meets with a new mesh.
 
-Target: the simplified rate on the largest mesh within 1.25 x of the rate on the smallest sphere.
+Targets: the simplified loop rate, and the cold ``graspq generate`` rate, on the largest mesh
+within 1.25 x of those on the smallest sphere.
 """
 
 import json
@@ -35,9 +46,30 @@ FLAT_TARGET = 1.25
 def add_arguments(p):
     p.add_argument('--faces', default='', help='comma-separated face counts: the mesh-detail '
                                                'benchmark (e.g. 320,5000,80000)')
-    p.add_argument('--candidates', type=int, default=60, help='candidates per mesh (--faces)')
+    p.add_argument('--candidates', type=int, default=60,
+                   help='candidates per mesh (--faces) and per graspq generate call')
     p.add_argument('--repeat', type=int, default=2, help='timed passes, best kept (--faces)')
     p.add_argument('--scan', action='store_true', help='also the scan-like bottle (--faces)')
+
+
+def measure_generate(object_spec, hand_name, n_candidates):
+    """``graspq generate`` (one job) in a fresh cache and output folder: dict generated,
+    closed, elapsed_s (the whole call), per_second (closed / elapsed)."""
+    from graspq_core.candidate_table import generate_table
+    previous = os.environ.get('GRASPQ_CACHE')
+    with tempfile.TemporaryDirectory() as tmp:
+        os.environ['GRASPQ_CACHE'] = os.path.join(tmp, 'cache')
+        try:
+            summary = generate_table(object_spec, hand_name, os.path.join(tmp, 'out'),
+                                     max_candidates=n_candidates, jobs=1, progress=False)
+        finally:
+            if previous is None:
+                os.environ.pop('GRASPQ_CACHE')
+            else:
+                os.environ['GRASPQ_CACHE'] = previous
+    return {'generated': summary['generated'], 'closed': summary['closed'],
+            'elapsed_s': summary['elapsed_s'],
+            'per_second': summary['closed'] / summary['elapsed_s']}
 
 
 def measure(hand_name, object_id='bottle', seconds=10.0, max_candidates=1000):
@@ -136,7 +168,11 @@ def measure_detail(mesh, name, hand, n_candidates, repeat):
             rate, results[kind] = _close_all(obj, hand, cands)
             rates[kind].append(rate)
     statuses = {k: dict(sorted(_count(r.status for r in v).items())) for k, v in results.items()}
-    return {'mesh': name, 'faces': int(len(mesh.faces)),
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, f'{name}.obj')
+        mesh.export(path)
+        generate = measure_generate({'name': path, 'mass': 0.1}, hand.name, n_candidates)
+    return {'mesh': name, 'generate_cold': generate, 'faces': int(len(mesh.faces)),
             'static_faces': int(geometry.info['static']['faces']),
             'static_deviation_mm': 1e3 * geometry.deviation,
             'parts': geometry.info['parts'], 'build_s': build_s, 'generate_s': generate_s,
@@ -165,22 +201,36 @@ def run_faces(args):
     rows = [measure_detail(m, name, hand, args.candidates, args.repeat) for name, m in meshes]
     spheres = [r for r in rows if r['mesh'].startswith('sphere')]
     ratio = spheres[0]['simplified_per_s'] / spheres[-1]['simplified_per_s']
+    generate_ratio = (spheres[0]['generate_cold']['per_second']
+                      / spheres[-1]['generate_cold']['per_second'])
     out = {'bench': 'closure_faces', 'hand': 'barrett', 'rows': rows,
-           'flat_ratio': ratio, 'flat_target': FLAT_TARGET, 'targets_met': ratio <= FLAT_TARGET,
-           'load_average_1min': os.getloadavg()[0]}
+           'flat_ratio': ratio, 'generate_cold_ratio': generate_ratio,
+           'flat_target': FLAT_TARGET,
+           'targets_met': ratio <= FLAT_TARGET and generate_ratio <= FLAT_TARGET,
+           'load_average_1min': os.getloadavg()[0],
+           'includes': 'loop rates: closings only (candidates generated once, resting pose 0, '
+                       'first closing untimed); generate_cold: the whole graspq generate call in '
+                       'a fresh cache (collision geometry, resting poses, world, candidates, '
+                       'closures, metrics, CSV)',
+           'leaves_out': 'loop rates: collision geometry, resting poses, world creation, CSV '
+                         '(the one-off build is reported as build_s)'}
     if args.json:
         print(json.dumps(out))
         return 0 if out['targets_met'] else 1
     print(f'graspq bench closure --faces: Barrett, {args.candidates} candidates per mesh, one '
           f'core, best of {args.repeat}; 1-min load {out["load_average_1min"]:.1f}')
     print(f'{"mesh":<14} {"faces":>6} {"static":>6} {"dev mm":>6} {"build s":>7} '
-          f'{"detailed/s":>10} {"simplified/s":>12} {"statuses (simplified)"}')
+          f'{"detailed/s":>10} {"simplified/s":>12} {"generate cold/s":>15} '
+          f'{"statuses (simplified)"}')
     for r in rows:
         print(f'{r["mesh"]:<14} {r["faces"]:>6} {r["static_faces"]:>6} '
               f'{r["static_deviation_mm"]:>6.2f} {r["build_s"]:>7.2f} {r["detailed_per_s"]:>10.1f} '
-              f'{r["simplified_per_s"]:>12.1f} {r["statuses"]["simplified"]}')
-    print(f'flat: rate on {spheres[0]["mesh"]} / rate on {spheres[-1]["mesh"]} = {ratio:.2f} '
-          f'(target <= {FLAT_TARGET}): {"ok" if out["targets_met"] else "NOT met"}')
+              f'{r["simplified_per_s"]:>12.1f} {r["generate_cold"]["per_second"]:>15.1f} '
+              f'{r["statuses"]["simplified"]}')
+    print(f'flat: loop rate on {spheres[0]["mesh"]} / on {spheres[-1]["mesh"]} = {ratio:.2f}, '
+          f'cold graspq generate {generate_ratio:.2f} (target <= {FLAT_TARGET}): '
+          f'{"ok" if out["targets_met"] else "NOT met"}')
+    print(f'includes: {out["includes"]}; leaves out: {out["leaves_out"]}')
     print('detailed vs simplified, normalised metrics |difference| median / p90 / max:')
     for r in rows:
         d = r['differences']
@@ -196,14 +246,28 @@ def run(args):
     if getattr(args, 'faces', ''):
         return run_faces(args)
     seconds = args.seconds or 10.0
-    rows = [measure(name, seconds=seconds) for name in ('barrett', 'sdh')]
+    rows = []
+    for name in ('barrett', 'sdh'):
+        row = measure(name, seconds=seconds)
+        row['generate'] = measure_generate({'name': 'bottle'}, name, args.candidates)
+        rows.append(row)
+    out = {'bench': 'closure', 'results': rows, 'target': TARGET,
+           'load_average_1min': os.getloadavg()[0],
+           'includes': 'generate: the whole graspq generate call (one job, fresh cache: object, '
+                       'resting pose, candidates, world, closures, metrics, CSV); loop: '
+                       'close_candidate calls in resting pose 0',
+           'leaves_out': 'loop: candidate generation and the first closing (world creation); '
+                         'both: worker processes (one job)'}
     if args.json:
-        print(json.dumps({'bench': 'closure', 'results': rows}))
-    else:
-        for r in rows:
-            mark = 'ok' if r['per_second'] >= TARGET else 'BELOW TARGET'
-            print(f'closure {r["hand"]:<8} on {r["object"]}: '
-                  f'{r["per_second"]:7.1f} candidates/s/core '
-                  f'({r["candidates"]} in {r["seconds"]:.1f} s, mean {r["mean_steps"]} steps, '
-                  f'{r["statuses"]}) target {TARGET:.0f}: {mark}')
+        print(json.dumps(out))
+        return 0
+    print(f'graspq bench closure: bottle, one core; 1-min load {out["load_average_1min"]:.1f}')
+    for r in rows:
+        g = r['generate']
+        mark = 'ok' if g['per_second'] >= TARGET else 'BELOW TARGET'
+        print(f'closure {r["hand"]:<8}: graspq generate {g["per_second"]:6.1f} candidates/s/core '
+              f'({g["closed"]} in {g["elapsed_s"]:.1f} s, cold) target {TARGET:.0f}: {mark}; bare '
+              f'loop {r["per_second"]:6.1f}/s ({r["candidates"]} in {r["seconds"]:.1f} s, mean '
+              f'{r["mean_steps"]} steps, {r["statuses"]})')
+    print(f'includes: {out["includes"]}; leaves out: {out["leaves_out"]}')
     return 0

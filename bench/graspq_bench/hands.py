@@ -55,9 +55,19 @@ def run(args):
                'candidate_s': per_candidate, 'sensitivity_closure_s': per_closure,
                'thesis_tables_h': thesis_candidates * per_candidate / 3600,
                'sensitivity_closures': sens.settings['sensitivity_closures'], 'cores': cores,
-               'thesis_sensitivity_h': thesis_closures * per_closure / cores / 3600,
+               'thesis_sensitivity_h_one_process': thesis_closures * per_closure / 3600,
+               # not measured on `cores` cores: the one-process figure divided by them
+               'thesis_sensitivity_h_projected': thesis_closures * per_closure / cores / 3600,
                'default_sensitivity_h': (THESIS['hands'] * THESIS['objects'] * refs
                                          * (variations + 1) * per_closure / 3600)}
+    figures.update({
+        'load_average_1min': os.getloadavg()[0],
+        'includes': 'tables: benchmark_hands on all cores, pool start-up, closures, metrics, '
+                    'predictions and report of 3 hands x the bottle (wall time / candidates); '
+                    'sensitivity: measured in one process',
+        'leaves_out': 'object-to-object differences (one object); the sensitivity on several '
+                      'cores is projected (one-process time / cores, linear scaling assumed), '
+                      'not measured; the success model is a stand-in trained on synthetic data'})
     if args.json:
         print(json.dumps(figures))
     else:
@@ -65,8 +75,12 @@ def run(args):
               f'{1e3 * per_candidate:.1f} ms per candidate incl. pool start-up; sensitivity '
               f'{1e3 * per_closure:.1f} ms per closure in one process '
               f'({figures["sensitivity_closures"]} closures)')
-        print(f'thesis-sized run (1000 candidates x 20 objects x 3 hands): tables '
-              f'{figures["thesis_tables_h"]:.2f} h; GSI_N with 20 x 50 variations on {cores} '
-              f'cores {figures["thesis_sensitivity_h"]:.2f} h more (default 2 x 20, one process: '
-              f'{figures["default_sensitivity_h"]:.2f} h)')
+        print(f'thesis-sized run (1000 candidates x 20 objects x 3 hands), extrapolated '
+              f'linearly: tables {figures["thesis_tables_h"]:.2f} h on {cores} cores; GSI_N '
+              f'with 20 x 50 variations {figures["thesis_sensitivity_h_one_process"]:.2f} h in '
+              f'one process (projected to {cores} cores, not measured: '
+              f'{figures["thesis_sensitivity_h_projected"]:.2f} h); default 2 x 20, one '
+              f'process: {figures["default_sensitivity_h"]:.2f} h')
+        print(f'1-min load {figures["load_average_1min"]:.1f}; includes: {figures["includes"]}; '
+              f'leaves out: {figures["leaves_out"]}')
     return 0

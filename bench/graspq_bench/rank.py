@@ -105,8 +105,10 @@ def run(args):
         start = time.perf_counter()
         first = call(RankGrasps, '/graspq/rank_grasps', request)
         first_ros = time.perf_counter() - start
+        before = _cpu(procs)
         ros, ros_all, answer = _median(lambda: call(RankGrasps, '/graspq/rank_grasps', request),
                                        args.repeat)
+        nodes_cpu = {k: (v - before[k]) / args.repeat for k, v in _cpu(procs).items()}
         # a call after a pause: the ranker has dropped its idle stage clients (CLIENT_IDLE) and
         # makes new ones, as for a user who asks now and then
         from graspq_nodes.grasp_ranker import CLIENT_IDLE
@@ -163,7 +165,9 @@ def run(args):
     start = time.perf_counter()
     local()
     first_local = time.perf_counter() - start
+    cpu = time.process_time()
     in_process, local_all, (ranked, _, _) = _median(local, args.repeat)
+    local_cpu = (time.process_time() - cpu) / args.repeat
     same = [g.evaluation.candidate.id for g in answer.grasps] == \
         [g.candidate.id for g in ranked]
     out = {'bench': 'rank', 'object': args.object, 'hand': args.hand,
@@ -172,6 +176,9 @@ def run(args):
            'ros_all_s': ros_all, 'in_process_all_s': local_all,
            'first_call_s': {'service': first_ros, 'in_process': first_local},
            'service_after_pause_s': sporadic,
+           'cpu_s_per_call': {'service_nodes': nodes_cpu,
+                              'service_total': sum(nodes_cpu.values()),
+                              'in_process': local_cpu},
            'ratio': ros / in_process, 'target': TARGET, 'targets_met': ros / in_process <= TARGET,
            'same_ranking': same, 'stages': stages, 'message': answer.message,
            'load_average_1min': os.getloadavg()[0],
@@ -189,6 +196,9 @@ def run(args):
     print(f"  service {ros:.3f} s, in process {in_process:.3f} s: ratio {out['ratio']:.2f} "
           f"(target <= {TARGET}) {'ok' if out['targets_met'] else 'NOT met'}; same ranking: "
           f"{same}")
+    print(f"  CPU per call: service {out['cpu_s_per_call']['service_total']:.3f} s in the nodes "
+          f"({', '.join(f'{k} {v:.3f}' for k, v in nodes_cpu.items())}), in process "
+          f"{local_cpu:.3f} s (on a loaded machine the CPU figures are the steadier ones)")
     print(f"  first call: service {first_ros:.2f} s, in process {first_local:.2f} s; a service "
           f"call after a pause of {CLIENT_IDLE + 1:g} s (new stage clients): {sporadic:.2f} s")
     print(f"  stages alone: generate {stages['generate_s']:.3f} s, arm checks before closing "
@@ -202,3 +212,14 @@ def run(args):
 def _serialised(msg):
     from rclpy.serialization import serialize_message
     return serialize_message(msg)
+
+
+def _cpu(procs):
+    """CPU seconds (user + system, all threads) used so far by each node process."""
+    ticks = os.sysconf('SC_CLK_TCK')
+    out = {}
+    for name, proc in procs:
+        with open(f'/proc/{proc.pid}/stat') as f:
+            fields = f.read().rsplit(')', 1)[1].split()
+        out[name] = (int(fields[11]) + int(fields[12])) / ticks
+    return out

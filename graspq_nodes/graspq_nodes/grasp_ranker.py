@@ -22,6 +22,7 @@ own deadline passes or the node stops.
 import threading
 import time
 from collections import Counter
+from concurrent.futures import ThreadPoolExecutor
 
 from geometry_msgs.msg import PoseStamped, Vector3
 from graspq_msgs.msg import GraspEvaluation, RankedGrasp
@@ -48,10 +49,30 @@ SERVICE_WAIT = 5.0
 CLIENT_SETTLE = 0.5
 #: Seconds without calls after which the ranker destroys its client of a stage.
 CLIENT_IDLE = 2.0
+#: Reachable candidates per EvaluateGrasps call: the evaluator closes (or looks up) one chunk
+#: while the ranker checks the arm's reach of the next ones.
+EVALUATE_CHUNK = 32
+#: EvaluateGrasps calls of one request in flight at once.
+EVALUATE_CALLS = 2
 
 
 class StageError(GraspqError):
     """A stage service failed, went away or did not answer."""
+
+
+class _Until:
+    """A request's :class:`~graspq_nodes.guard.Work` that also stops when ``stopped()`` returns
+    an exception (raised by :meth:`check`): a ranking whose other thread failed stops too."""
+
+    def __init__(self, work, stopped):
+        self._work, self._stopped = work, stopped
+        self.deadline, self.timeout = work.deadline, work.timeout
+
+    def check(self):
+        reason = self._stopped()
+        if reason is not None:
+            raise reason
+        self._work.check()
 
 
 class GraspRanker(GuardedNode):
@@ -156,12 +177,7 @@ class GraspRanker(GuardedNode):
         direct caller leaves sees no client of this ranker while the ranker is idle.
         """
         with self._pool_lock:
-            entry = self._stage_pool.get(name)
-            if entry is None:
-                srv_type, service = self._stages[name]
-                entry = self._stage_pool[name] = {
-                    'client': self.create_client(srv_type, service, callback_group=self._group),
-                    'calls': 0, 'settled': False, 'last': time.monotonic()}
+            entry = self._entry(name)
             entry['calls'] += 1
         abandoned = False
         try:
@@ -177,6 +193,40 @@ class GraspRanker(GuardedNode):
                     del self._stage_pool[name]   # retired: the next call makes a new one
                 if self._stage_pool.get(name) is not entry and entry['calls'] == 0:
                     self.destroy_client(entry['client'])
+
+    def _entry(self, name):
+        # under _pool_lock: the pool's client of a stage, made when missing
+        entry = self._stage_pool.get(name)
+        if entry is None:
+            srv_type, service = self._stages[name]
+            entry = self._stage_pool[name] = {
+                'client': self.create_client(srv_type, service, callback_group=self._group),
+                'calls': 0, 'settled': False, 'last': time.monotonic(), 'seen': None}
+        return entry
+
+    def _prepare(self, names):
+        """Make the clients of the stages a request will call, so that the CLIENT_SETTLE waits
+        of new ones run at the same time (and while earlier stages work), not one after another:
+        a thread notes when each new client first sees its service."""
+        new = []
+        with self._pool_lock:
+            for name in names:
+                if name not in self._stage_pool:
+                    new.append((name, self._entry(name)))
+        for name, entry in new:
+            threading.Thread(target=self._watch, args=(name, entry), daemon=True,
+                             name=f'watch_{name}').start()
+
+    def _watch(self, name, entry):
+        end = time.monotonic() + SERVICE_WAIT
+        while time.monotonic() < end:
+            with self._pool_lock:   # the client is destroyed under this lock only
+                if self._stage_pool.get(name) is not entry or entry['seen'] is not None:
+                    return
+                if entry['client'].service_is_ready():
+                    entry['seen'] = time.monotonic()
+                    return
+            time.sleep(0.01)
 
     def _drop_idle_clients(self):
         now = time.monotonic()
@@ -198,8 +248,12 @@ class GraspRanker(GuardedNode):
                 raise StageError(f'{srv} is not available')
             time.sleep(PRESENCE_POLL)
         if appeared or not entry['settled']:
-            # a new client, or a service that (re)appeared: let it match this client's reader
-            time.sleep(CLIENT_SETTLE)
+            # a new client, or a service that (re)appeared: let it match this client's reader,
+            # CLIENT_SETTLE s after the client first saw it (noted by _watch when prepared)
+            seen = None if appeared else entry.get('seen')
+            wait = CLIENT_SETTLE if seen is None else CLIENT_SETTLE - (time.monotonic() - seen)
+            if wait > 0:
+                time.sleep(wait)
             entry['settled'] = True
         done = threading.Event()
         future = client.call_async(request)
@@ -226,8 +280,20 @@ class GraspRanker(GuardedNode):
     def _reachable_first(self, request, candidates, object_pose, work, dropped, to_candidate):
         """The candidates the arm reaches at the object pose (checked before closing, so the
         closings go to grasps the executor can carry out); the others counted in ``dropped``."""
+        kept = []
+        for block in self._reachable_blocks(request, candidates, object_pose, work, dropped,
+                                            to_candidate):
+            kept += block
+        return kept
+
+    def _reachable_blocks(self, request, candidates, object_pose, work, dropped, to_candidate,
+                          size=BLOCK):
+        """:meth:`_reachable_first` block by block: lists of at least ``size`` reachable
+        candidates (the last one may be shorter), in candidate order."""
         if not (self._reachable_only and candidates):
-            return list(candidates)
+            for start in range(0, len(candidates), size):
+                yield list(candidates[start:start + size])
+            return
         keys = self.stage.object(request.object_id)[0], self.stage.hand(request.hand)[0]
         kept = []
         for start in range(0, len(candidates), BLOCK):
@@ -238,12 +304,23 @@ class GraspRanker(GuardedNode):
             ids = {c.id for c in ok}
             kept += [c for c in block if c.id in ids]
             dropped.update(counts)
-        return kept
+            if len(kept) >= size:
+                yield kept
+                kept = []
+        if kept:
+            yield kept
 
     def _rank_services(self, request, object_pose, n_candidates, seed, work, context_of,
                        dropped, originals):
         """(list of (evaluation msg, prediction msg) by predicted success, n_cand, n_eval);
-        ``originals`` receives the generated candidate messages by id."""
+        ``originals`` receives the generated candidate messages by id.
+
+        The reachable candidates go to the evaluator in chunks of EVALUATE_CHUNK, each sent as
+        soon as the arm's checks have found it, so the evaluator works on one chunk while this
+        node checks the next (at most EVALUATE_CALLS calls in flight); one prediction call
+        follows with every closed grasp, as the in-process ranking predicts them together.
+        """
+        self._prepare(('generate', 'evaluate', 'predict'))
         gen = self._call('generate', GenerateCandidates.Request(
             object_id=request.object_id, hand=request.hand,
             object_pose=cv.pose_to_msg(object_pose), quiet=True,
@@ -252,15 +329,35 @@ class GraspRanker(GuardedNode):
         originals.update((c.id, c) for c in generated)
         if not generated:
             return [], 0, 0
-        candidates = self._reachable_first(request, generated, object_pose, work, dropped,
-                                           cv.candidate_from_msg)
-        if not candidates:
-            return [], len(generated), 0
         context = context_of()   # after the generator accepted the object and hand
-        ev = self._call('evaluate', EvaluateGrasps.Request(
-            object_id=request.object_id, candidates=candidates,
-            object_pose=cv.pose_to_msg(object_pose)), work)
-        closed = [e for e in ev.evaluations if e.closure_status == GraspEvaluation.CLOSURE_OK]
+        pose_msg = cv.pose_to_msg(object_pose)
+        stop = threading.Event()   # the ranking failed: the evaluate calls in flight give up
+        failed = []                # an evaluate call failed: the arm's checks stop
+        in_flight = _Until(work, lambda: Cancelled('stopped: the ranking failed')
+                           if stop.is_set() else None)
+        checking = _Until(work, lambda: failed[0] if failed else None)
+
+        def evaluate(chunk):
+            try:
+                return self._call('evaluate', EvaluateGrasps.Request(
+                    object_id=request.object_id, candidates=chunk, object_pose=pose_msg),
+                    in_flight).evaluations
+            except BaseException as exc:
+                failed.append(exc)
+                raise
+
+        pool = ThreadPoolExecutor(max_workers=EVALUATE_CALLS, thread_name_prefix='evaluate')
+        try:
+            calls = [pool.submit(evaluate, chunk) for chunk in self._reachable_blocks(
+                request, generated, object_pose, checking, dropped, cv.candidate_from_msg,
+                EVALUATE_CHUNK)]
+            evaluations = [e for call in calls for e in call.result()]
+        except BaseException:
+            stop.set()
+            raise
+        finally:
+            pool.shutdown(wait=True)
+        closed = [e for e in evaluations if e.closure_status == GraspEvaluation.CLOSURE_OK]
         if not closed:
             return [], len(generated), 0
         pr = self._call('predict', PredictGrasps.Request(

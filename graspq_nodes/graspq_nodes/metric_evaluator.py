@@ -59,8 +59,10 @@ class MetricEvaluator(GuardedNode):
         self.guarded_subscription(ExperimentalGrasp, names.EXPERIMENTS, self._on_experiment,
                                   qos.RECORDS, callback_group=topics)
 
-    def _parse(self, object_key, obj, msg, what):
-        hand_key, hand = self.stage.hand(msg.hand)
+    def _parse(self, object_key, obj, msg, what, hands):
+        if msg.hand not in hands:   # resolved once per request and hand name
+            hands[msg.hand] = self.stage.hand(msg.hand)
+        hand_key, hand = hands[msg.hand]
         c = check.candidate(msg, what, hand)
         if c.object_id and c.object_id not in (obj.id, object_key):
             raise InputError(f'{what} {c.id!r} is for {c.object_id}, not {obj.id}')
@@ -90,7 +92,8 @@ class MetricEvaluator(GuardedNode):
         check.finite(request.friction, 'friction (0 = default)', 0.0, check.MAX_FRICTION)
         object_key, obj = self.stage.object(request.object_id
                                             or request.candidates[0].object_id)
-        candidates = [self._parse(object_key, obj, msg, f'candidates[{i}]')
+        hands = {}
+        candidates = [self._parse(object_key, obj, msg, f'candidates[{i}]', hands)
                       for i, msg in enumerate(request.candidates)]
         pose = (self.workspace.object_pose(request.object_pose)
                 if request.object_pose.header.frame_id else None)
@@ -112,10 +115,10 @@ class MetricEvaluator(GuardedNode):
             return
         check.count(len(msg.candidates), self._cap, 'the published candidate set')
         object_key, obj = self.stage.object(msg.candidates[0].object_id)
-        out, parsed = [None] * len(msg.candidates), []
+        out, parsed, hands = [None] * len(msg.candidates), [], {}
         for i, c in enumerate(msg.candidates):
             try:
-                parsed.append((i, self._parse(object_key, obj, c, 'candidate')))
+                parsed.append((i, self._parse(object_key, obj, c, 'candidate', hands)))
             except GraspqError as exc:
                 out[i] = cv.error_evaluation(c, str(exc))
         work = Work(self, self.request_timeout)
