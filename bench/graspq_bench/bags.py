@@ -10,6 +10,15 @@ import time
 from pathlib import Path
 
 
+#: What the figures include and leave out (printed by ``graspq bench``, kept in
+#: results.md).
+SCOPE = {
+    'includes': ('BagWriter.write_try of sample tries (with and without a 15 s stream) and '
+                 'read_tries of the bag'),
+    'leaves_out': ('opening the writer and its final flush (outside the timed writes); '
+                   'executing tries')}
+
+
 def run(args):
     from graspq_core.bags import BagWriter, read_tries, typestore
     from graspq_core.bags.sample import sample_stream, sample_try

@@ -9,6 +9,14 @@ from graspq_core.candidates import METHODS, CandidateParams, generate_candidates
 from graspq_core.objects import load_object
 
 
+#: What the figures include and leave out (printed by ``graspq bench``, kept in
+#: results.md).
+SCOPE = {
+    'includes': ('generate_candidates, thesis sampler (rays and random) on four built-ins '
+                 'with a stand-in hand (name, palm offset, four empty preshapes)'),
+    'leaves_out': ('the table sampler, the support filter, loading the object and a real hand')}
+
+
 def run(args):
     """Candidates per second for both methods on four built-in objects."""
     # A stand-in with four preshapes like the Barrett's, so the bench does not need a hand model.

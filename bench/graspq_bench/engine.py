@@ -25,6 +25,14 @@ import tempfile
 import time
 from pathlib import Path
 
+
+#: What the figures include and leave out (printed by ``graspq bench``, kept in
+#: results.md).
+SCOPE = {
+    'includes': ('campaign clusters on the local pool and on Ray after one warm-up cluster '
+                 "per worker; the driver's writing included; start-up reported apart"),
+    'leaves_out': ("the engines' start-up (reported apart)")}
+
 #: (label, engine, workers)
 CONFIGS = (('local-1', 'local', 1), ('local-2', 'local', 2), ('ray-1', 'ray', 1),
            ('ray-2', 'ray', 2))

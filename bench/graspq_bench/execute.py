@@ -8,6 +8,16 @@ import json
 import time
 
 
+#: What the figures include and leave out (printed by ``graspq bench``, kept in
+#: results.md).
+SCOPE = {
+    'includes': ('run_try of the lift protocol (ten steps, noise on) in one warm world, with '
+                 'and without the recorded pose and joint streams; one warm-up try, reported '
+                 'as setup_s'),
+    'leaves_out': ('writing the bag and tries.csv (the graspq execute path adds them), world '
+                   'creation and kinematics (setup_s)')}
+
+
 def measure(seconds=10.0, hand='barrett', object_id='box', record_stream=True, seed=0, config=None):
     """Run tries for about ``seconds`` of wall time after one warm-up try.
 

@@ -29,6 +29,14 @@ import time
 import numpy as np
 import pandas as pd
 
+
+#: What the figures include and leave out (printed by ``graspq bench``, kept in
+#: results.md).
+SCOPE = {
+    'includes': ('campaigns of closures and noise-free / noisy tries on every built-in '
+                 'object, on all cores'),
+    'leaves_out': ('the success predictor')}
+
 NOISE_FREE = {'tracking': {'position_std': 0.0, 'orientation_std': 0.0},
               'arm': {'noise_position': 0.0, 'noise_orientation': 0.0}}
 THESIS = 'thesis Table 4.3'

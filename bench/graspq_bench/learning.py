@@ -14,6 +14,14 @@ import time
 import numpy as np
 
 
+#: What the figures include and leave out (printed by ``graspq bench``, kept in
+#: results.md).
+SCOPE = {
+    'includes': ('fitting the predictor on a synthetic campaign, predicting one grasp and '
+                 '1,000 grasps, saving and loading the model'),
+    'leaves_out': ('reading try tables; accuracy (synthetic data)')}
+
+
 def run(args):
     from graspq_core.learning import datasets
     from graspq_core.learning.persistence import load_model, save_model

@@ -20,6 +20,16 @@ from graspq_core.metrics.evaluate import PARALLEL_MIN, evaluate_batch
 from graspq_core.metrics.wrench_space import FAST_OPTIONS, primitive_wrenches
 from graspq_core.types import Joint
 
+
+#: What the figures include and leave out (printed by ``graspq bench``, kept in
+#: results.md).
+SCOPE = {
+    'includes': ('evaluate_batch on random synthetic grasps (contacts on ellipsoids), one '
+                 'core and a pool of all cores, against a bare ConvexHull of the same '
+                 'wrenches'),
+    'leaves_out': ("closing, reading contacts and the pool's start-up (workers started before"
+                   ' timing)')}
+
 CONTACT_COUNTS = (3, 4, 6)
 RATIO_TARGET = 1.3
 SPEEDUP_TARGET = 1.8

@@ -6,7 +6,9 @@ of the object, in ``world``): the service path is ``/graspq/rank_grasps`` of a s
 here (`graspq up`: generator, evaluator and predictor nodes, the ranker calling them); the
 in-process path is :meth:`graspq_core.ranking.GraspPipeline.rank` (what ``graspq rank`` runs). One
 warm-up call of each (objects, hands, worlds, arm checkers, grasp tables and closures made;
-reported as ``first call``), then ``--repeat`` calls back to back, median kept; one more service
+reported as ``first call``), then ``--repeat`` calls of each, interleaved (a burst of load on a
+shared machine hits both), median kept, and the CPU time per call (all node processes; this
+process for the in-process path), the steadier figure on a loaded machine; one more service
 call after a pause longer than the ranker keeps idle stage clients (``service_after_pause_s``:
 what a user asking now and then waits). The breakdown calls each stage
 service once more with the requests the ranker sends and times the round trip, and times the
@@ -43,16 +45,6 @@ def _resting_pose(object_id, hand):
         return Pose.from_matrix(world.resting_pose(0), 'world')
     finally:
         world.close()
-
-
-def _median(func, repeat):
-    times = []
-    out = None
-    for _ in range(repeat):
-        start = time.perf_counter()
-        out = func()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times), times, out
 
 
 def run(args):
@@ -101,14 +93,34 @@ def run(args):
     request = RankGrasps.Request(object_id=args.object, hand=args.hand, max_grasps=10,
                                  max_candidates=args.candidates, seed=0,
                                  object_pose=cv.pose_to_msg(pose))
+    predictor = load_model(args.model) if args.model else load_default_predictor()
+    pipeline = GraspPipeline()
+
+    def local():
+        return pipeline.rank(args.object, args.hand, predictor, 10,
+                             max_candidates=args.candidates, object_pose=pose)
     try:
         start = time.perf_counter()
         first = call(RankGrasps, '/graspq/rank_grasps', request)
         first_ros = time.perf_counter() - start
-        before = _cpu(procs)
-        ros, ros_all, answer = _median(lambda: call(RankGrasps, '/graspq/rank_grasps', request),
-                                       args.repeat)
-        nodes_cpu = {k: (v - before[k]) / args.repeat for k, v in _cpu(procs).items()}
+        start = time.perf_counter()
+        local()
+        first_local = time.perf_counter() - start
+        # interleaved, so that bursts of load on a shared machine hit both paths alike
+        ros_all, local_all, local_cpu = [], [], 0.0
+        nodes_cpu = dict.fromkeys(_cpu(procs), 0.0)
+        for _ in range(args.repeat):
+            before = _cpu(procs)
+            start = time.perf_counter()
+            answer = call(RankGrasps, '/graspq/rank_grasps', request)
+            ros_all.append(time.perf_counter() - start)
+            for k, v in _cpu(procs).items():
+                nodes_cpu[k] += (v - before[k]) / args.repeat
+            start, cpu = time.perf_counter(), time.process_time()
+            ranked, _, _ = local()
+            local_all.append(time.perf_counter() - start)
+            local_cpu += (time.process_time() - cpu) / args.repeat
+        ros, in_process = statistics.median(ros_all), statistics.median(local_all)
         # a call after a pause: the ranker has dropped its idle stage clients (CLIENT_IDLE) and
         # makes new ones, as for a user who asks now and then
         from graspq_nodes.grasp_ranker import CLIENT_IDLE
@@ -123,7 +135,6 @@ def run(args):
             object_id=args.object, hand=args.hand, object_pose=cv.pose_to_msg(pose), quiet=True,
             max_candidates=args.candidates, seed=0))
         stages['generate_s'] = time.perf_counter() - t
-        pipeline = GraspPipeline()
         t = time.perf_counter()
         reachable, _ = pipeline.reachable(args.object, args.hand,
                                           [cv.candidate_from_msg(c)
@@ -156,18 +167,6 @@ def run(args):
         node.destroy_node()
         rclpy.try_shutdown()
         stop_suite(procs)
-    predictor = load_model(args.model) if args.model else load_default_predictor()
-    pipeline = GraspPipeline()
-
-    def local():
-        return pipeline.rank(args.object, args.hand, predictor, 10,
-                             max_candidates=args.candidates, object_pose=pose)
-    start = time.perf_counter()
-    local()
-    first_local = time.perf_counter() - start
-    cpu = time.process_time()
-    in_process, local_all, (ranked, _, _) = _median(local, args.repeat)
-    local_cpu = (time.process_time() - cpu) / args.repeat
     same = [g.evaluation.candidate.id for g in answer.grasps] == \
         [g.candidate.id for g in ranked]
     out = {'bench': 'rank', 'object': args.object, 'hand': args.hand,

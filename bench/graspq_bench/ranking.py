@@ -25,6 +25,14 @@ import time
 
 import numpy as np
 
+
+#: What the figures include and leave out (printed by ``graspq bench``, kept in
+#: results.md).
+SCOPE = {
+    'includes': ('GraspPipeline.rank_detailed on held-out objects, then every reachable '
+                 'candidate executed under noise'),
+    'leaves_out': ('the ROS services')}
+
 ORDERINGS = ('model', 'QC1', 'mean_normalised', 'physics', 'random', 'ceiling')
 
 

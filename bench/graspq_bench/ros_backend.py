@@ -28,6 +28,14 @@ import time
 import numpy as np
 
 
+#: What the figures include and leave out (printed by ``graspq bench``, kept in
+#: results.md).
+SCOPE = {
+    'includes': ("the executor's ros backend (real-time sim_driver over topics) against the "
+                 'sim backend, noise-free'),
+    'leaves_out': ('tracking and positioning noise')}
+
+
 def add_arguments(p):
     p.add_argument('--object', default='bottle')
     p.add_argument('--hand', default='barrett', help='barrett, sdh, sah or a hand folder')

@@ -16,7 +16,22 @@ from graspq_bench import BENCHES, MANUAL
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
+def _scope(name, record):
+    """What a bench's figures include and leave out: its SCOPE, else its own JSON fields."""
+    import importlib
+    result = record.get('result')
+    if isinstance(result, dict) and 'includes' in result:
+        return {'includes': result['includes'], 'leaves_out': result.get('leaves_out', '')}
+    try:
+        module = importlib.import_module(f'graspq_bench.{BENCHES[name]}')
+    except ImportError:
+        return None
+    return getattr(module, 'SCOPE', None)
+
+
 def run(argv, timeout=1800):
+    load = os.getloadavg()[0]
+    date = time.strftime('%Y-%m-%d %H:%M:%S %Z')
     t = time.perf_counter()
     out = subprocess.run(argv, capture_output=True, text=True, timeout=timeout, cwd=ROOT)
     elapsed = time.perf_counter() - t
@@ -25,6 +40,7 @@ def run(argv, timeout=1800):
     except json.JSONDecodeError:
         result = out.stdout.strip()
     return {'argv': argv[1:], 'rc': out.returncode, 'elapsed_s': elapsed, 'result': result,
+            'date': date, 'load_average_1min': load,
             'stderr_tail': out.stderr.strip().splitlines()[-3:] if out.returncode else []}
 
 
@@ -51,7 +67,12 @@ def main():
                 f"{meta['python']}. Written by `make bench` (bench/graspq_bench/run_all.py).\n\n")
         for name, r in results.items():
             f.write(f"## {name}\n\n`{' '.join(r['argv'])}` (rc {r['rc']}, "
-                    f"{r['elapsed_s']:.0f} s)\n\n```json\n"
+                    f"{r['elapsed_s']:.0f} s, {r.get('date', meta['date'])}, 1-min load "
+                    f"{r.get('load_average_1min', float('nan')):.1f} before the run)\n\n")
+            scope = _scope(name, r)
+            if scope:
+                f.write(f"Includes: {scope['includes']}. Leaves out: {scope['leaves_out']}.\n\n")
+            f.write("```json\n"
                     f"{json.dumps(r['result'], indent=2, default=str)}\n```\n\n")
     print("[bench] wrote bench/results.md", file=sys.stderr)
     return 0 if all(r['rc'] == 0 for r in results.values()) else 1

@@ -30,6 +30,14 @@ from collections import Counter
 
 import numpy as np
 
+
+#: What the figures include and leave out (printed by ``graspq bench``, kept in
+#: results.md).
+SCOPE = {
+    'includes': ('generation and closing of both samplers in this process (first case of an '
+                 'object cold), reachability, executed ceilings'),
+    'leaves_out': ("the ranking's prediction")}
+
 SAMPLERS = ('table', 'thesis')
 
 

@@ -18,6 +18,13 @@ import statistics
 import tempfile
 import time
 
+
+#: What the figures include and leave out (printed by ``graspq bench``, kept in
+#: results.md).
+SCOPE = {
+    'includes': ('the six nodes under RankGrasps and ExecuteGrasp load, their resident memory'),
+    'leaves_out': ('latency targets (see bench rank)')}
+
 OBJECTS = ('bottle', 'cylinder')   # upright: most candidates close (main's closing model)
 HANDS = ('barrett', 'sdh')
 

@@ -17,6 +17,14 @@ import sys
 import tempfile
 import time
 
+
+#: What the figures include and leave out (printed by ``graspq bench``, kept in
+#: results.md).
+SCOPE = {
+    'includes': ('GraspPipeline.rank_detailed in process: cold (fresh cache, pool start-up '
+                 'included) and warm calls of the same and of new pipelines'),
+    'leaves_out': ('the ROS services (graspq bench rank)')}
+
 TARGET = 0.10
 
 

@@ -34,7 +34,11 @@ def _run(args):
     extra = parser.parse_args(args.options)
     for key, value in vars(extra).items():
         setattr(args, key, value)
-    return module.run(args)
+    status = module.run(args)
+    scope = getattr(module, 'SCOPE', None)
+    if scope and not args.json:   # what the figures include and leave out (JSON: results.md)
+        print(f'includes: {scope["includes"]}; leaves out: {scope["leaves_out"]}')
+    return status
 
 
 def register(subparsers):
