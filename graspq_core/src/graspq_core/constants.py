@@ -61,3 +61,10 @@ SAMPLERS = ('table', 'thesis')
 CLOSURE_FEATURES = ('n_contacts', 'n_fingers', 'palm_contacts', 'proximal_contacts',
                     'distal_contacts', 'contact_spread', 'contact_height', 'approach_gravity',
                     'palm_distance', 'closing_fraction')
+
+#: how a test split is held out (graspq_core.learning.splits.SPLITS, spelled here so that the
+#: ``graspq`` parser names them without importing scikit-learn)
+SPLITS = ('random', 'clusters', 'groups', 'objects', 'hand')
+#: the weights of every built-in object (graspq_core.objects.library.VARIANTS, spelled here so
+#: that the parser names them without importing trimesh)
+VARIANTS = ('light', 'heavy')

@@ -84,10 +84,13 @@ def closure_world(obj: 'ObjectModel', hand: 'HandModel',
     obj : ObjectModel; hand : HandModel or name
     config : simulation config Section, dict of overrides or None (the defaults)
     """
+    from graspq_core.closure.cache import object_digest
     from graspq_core.simulation.world import World
     hand = load_hand(hand)
-    key = (getattr(obj, 'id', ''), getattr(obj, 'variant', ''), float(obj.mass),
-           str(obj.collision_path), str(hand.urdf_path), repr(config))
+    # the mesh by its digest (computed once per object), not by collision_path: that writes
+    # the whole mesh to an OBJ file, seconds for a scan the world never loads
+    key = (getattr(obj, 'id', ''), getattr(obj, 'variant', ''), object_digest(obj),
+           str(hand.urdf_path), repr(config))
     return WORLDS.borrow(key, lambda: World.create(obj, hand, config, arm=False))
 
 
@@ -229,10 +232,14 @@ def close_candidate(obj: 'ObjectModel', hand: 'HandModel | str', candidate: 'Can
     (the object may have moved); ``info`` has the closing's stages, 'steps', 'moved' (m the
     object moved while closing), 'orientation_id' and, when in collision, 'with'
     """
-    hand = load_hand(hand)
+    hand = load_hand(hand)   # resolved once here; everything below takes the HandModel
     if world is None:
-        with closure_world(obj, hand, config) as world:
-            return close_candidate(obj, hand, candidate, orientation_id, world, config, metrics)
+        with closure_world(obj, hand, config) as lent:
+            return _close(obj, hand, candidate, orientation_id, lent, metrics)
+    return _close(obj, hand, candidate, orientation_id, world, metrics)
+
+
+def _close(obj, hand, candidate, orientation_id, world, metrics):
     settings = ClosureSettings.from_config(world.cfg)
     pose = candidate.pose
     if getattr(pose, 'frame_id', 'object') not in ('object', 'world'):
