@@ -12,7 +12,7 @@ import time
 
 import pytest
 
-from conftest import call, Client, graspq_exe, Process, wait_for, world_pose
+from conftest import call, Client, graspq_exe, Process, resting_pose, wait_for, world_pose
 
 pytestmark = pytest.mark.ros
 NS = '/other'
@@ -38,6 +38,13 @@ def _alive(pid):
     return True
 
 
+def _cpu_seconds(pid):
+    """CPU seconds (user + system) a process has used so far."""
+    with open(f'/proc/{pid}/stat') as f:
+        fields = f.read().split(')')[-1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
 def _children(pid):
     """Pids of the direct children of ``pid``."""
     try:
@@ -55,7 +62,11 @@ def other(suite, tmp_path_factory):
                     '--nodes', 'candidate_generator,metric_evaluator,success_predictor,'
                     'grasp_ranker', '--max-restarts', '2',
                     '-p', 'candidate_generator:max_candidates:=7',
-                    '-p', 'grasp_ranker:stage_timeout:=8.0'], str(tmp / 'up.log'))
+                    '-p', 'grasp_ranker:stage_timeout:=8.0',
+                    # every candidate goes to the evaluator in one request, as the faults below
+                    # need: with the arm's checks first, a request reaches it in chunks, and one
+                    # killed between two chunks was restarted in time to serve the next
+                    '-p', 'grasp_ranker:reachable_only:=false'], str(tmp / 'up.log'))
     client = Client('faults_client')
     try:
         from graspq_msgs.srv import RankGrasps
@@ -75,7 +86,7 @@ def _rank(node, **kw):
     from graspq_msgs.srv import RankGrasps
     req = RankGrasps.Request(object_id='bottle', hand='barrett', max_grasps=3,
                              max_candidates=kw.pop('max_candidates', 10), seed=kw.pop('seed', 1),
-                             object_pose=world_pose())
+                             object_pose=resting_pose('bottle'))
     return call(node, RankGrasps, f'{NS}/rank_grasps', req, timeout=kw.pop('timeout', 120))
 
 
@@ -85,7 +96,7 @@ def _rank_async(node, **kw):
     assert client.wait_for_service(timeout_sec=30)
     return client.call_async(RankGrasps.Request(
         object_id='bottle', hand='barrett', max_grasps=3, max_candidates=kw.get('n', 1500),
-        seed=1, object_pose=world_pose()))
+        seed=1, object_pose=resting_pose('bottle')))
 
 
 def test_two_suites_share_one_graph(suite, other):
@@ -153,7 +164,8 @@ def test_a_request_without_a_pose_waits_for_the_first_tracked_one(other):
         future = client.call_async(request)
         time.sleep(1.0)   # the request is waiting now
         # volatile: publish until the ranker's subscription has matched and answered
-        assert wait_for(lambda: pub.publish(world_pose()) or future.done(), 60, period=0.2)
+        pose = resting_pose('bottle')
+        assert wait_for(lambda: pub.publish(pose) or future.done(), 60, period=0.2)
         assert future.result().success, future.result().message
     finally:
         node.destroy_publisher(pub)
@@ -196,13 +208,19 @@ def test_a_stalled_stage_is_a_timeout_error(other):
 def test_a_stage_that_dies_mid_request_is_an_error_and_is_restarted(other):
     node = other['node']
     pid = _pid(other['proc'].output(), 'metric_evaluator')
+    before = _cpu_seconds(pid)
     future = _rank_async(node, n=1500)
-    time.sleep(3.0)  # the evaluator is closing 1500 candidates
+    # killed while it closes: once it has spent a second of CPU on the request (a fixed sleep
+    # killed it before the ranker, still generating on a loaded machine, had called it)
+    assert wait_for(lambda: _cpu_seconds(pid) - before > 1.0, 60), 'the evaluator never started'
     os.kill(pid, signal.SIGKILL)
     killed = time.monotonic()
     assert wait_for(future.done, 30), 'the ranker never answered'
     answer = future.result()
-    assert time.monotonic() - killed < 15
+    # a call in flight to the killed evaluator ends at its stage_timeout (8 s): DDS does not
+    # report a killed server at once, and the restarted one never sees that call; chunks
+    # in flight and a loaded machine add to it (19-23 s measured at load 4-6)
+    assert time.monotonic() - killed < 30
     assert not answer.success and 'evaluate_grasps' in answer.message, answer.message
     assert wait_for(lambda: 'metric_evaluator exited with -9; restarting it (1 of 2)'
                     in other['proc'].output(), 10), other['proc'].output()
