@@ -70,6 +70,8 @@ def _train(args):
     card = save_model(predictor, args.out, scores={'test': scores},
                       extra={'split': split_info, 'trained_on': trained_on,
                              'datasets': [str(d) for d in args.data]})
+    _plot_reliability(scores.get('reliability') or [], scores['binary'],
+                      f'{args.out}/reliability.png')
     if args.json:
         print(json.dumps({'model': args.out, 'split': split_info, 'test': card['scores']['test'],
                           'model_info': card['model_info'], 'synthetic': card['synthetic']}))
@@ -126,6 +128,30 @@ def _rankers(args):
     _plot_rankers(best, os.path.join(args.out, 'rankers.png'))
     print(json.dumps(result, default=float) if args.json else text)
     return 0
+
+
+def _plot_reliability(points, binary, path):
+    """The reliability diagram of the held-out test split (the model card's points)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=(4.2, 4.2))
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    ax.plot([0, 1], [0, 1], color='0.6', lw=1, label='calibrated')
+    if points:
+        predicted, observed, counts = zip(*points)
+        ax.plot(predicted, observed, 'o-', label='held-out objects')
+        for x, y, n in points:
+            ax.annotate(str(n), (x, y), textcoords='offset points', xytext=(4, -10), fontsize=7)
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    ax.set_xlabel('predicted p_success')
+    ax.set_ylabel('observed success rate')
+    ece, auc = binary.get('ece', float('nan')), binary.get('auc', float('nan'))
+    ax.set_title(f'ECE {ece:.3f}, AUC {auc:.3f}')
+    ax.legend(loc='upper left', fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
 
 
 def _plot_rankers(rows, path):

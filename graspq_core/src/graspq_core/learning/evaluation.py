@@ -277,9 +277,7 @@ def score_predictor(predictor, table):
     doc['qc1_threshold'] = {'accuracy': accuracies.get('QC1', float('nan'))}
     doc['physics'] = physics_baseline(table)
     # the ranking view: how the model orders the candidates of each case (ranking_eval)
-    from graspq_core.learning.ranking_eval import (calibration_error, clusters_of, reliability,
-                                                   score_orderings)
-    doc['binary']['ece'] = calibration_error(y, p_success)
+    from graspq_core.learning.ranking_eval import clusters_of, reliability, score_orderings
     doc['reliability'] = reliability(y, p_success)
     clusters = clusters_of(table)
     try:

@@ -31,6 +31,7 @@ from sklearn.metrics import roc_auc_score
 from graspq_core.constants import METRIC_NAMES, SUCCESS
 from graspq_core.errors import InputError
 from graspq_core.learning import datasets, zoo
+from graspq_core.learning.evaluation import expected_calibration_error
 from graspq_core.metrics.normalization import Normalizer
 
 #: what identifies a case: the candidates one ranking orders
@@ -81,19 +82,6 @@ def score_orderings(clusters, scores):
         top5.append(rates[:5].mean())
     return {'top1': float(np.mean(top1)) if top1 else float('nan'),
             'top5': float(np.mean(top5)) if top5 else float('nan'), 'cases': len(top1)}
-
-
-def calibration_error(y, p, bins=10):
-    """Expected calibration error of probabilities ``p`` for outcomes ``y`` (equal-width bins)."""
-    y, p = np.asarray(y, float), np.asarray(p, float)
-    edges = np.linspace(0.0, 1.0, bins + 1)
-    index = np.clip(np.digitize(p, edges[1:-1]), 0, bins - 1)
-    total = 0.0
-    for b in range(bins):
-        mask = index == b
-        if mask.any():
-            total += mask.mean() * abs(y[mask].mean() - p[mask].mean())
-    return float(total)
 
 
 def reliability(y, p, bins=10):
@@ -191,7 +179,7 @@ def compare(table: pd.DataFrame, models: Sequence[str] = ('hgb', 'hgb_monotone',
             row.update(auc=float(roc_auc_score(y_tries, p)) if len(np.unique(y_tries)) > 1
                        else float('nan'),
                        accuracy=float(np.mean((p >= 0.5) == y_tries)),
-                       ece=calibration_error(y_tries, p))
+                       ece=expected_calibration_error(y_tries, p))
         orderings[name] = row
     cand = datasets.with_candidate_force_closure(clusters)
     for metric in METRIC_NAMES:
