@@ -32,11 +32,42 @@ def ros_domain():
     return int(os.environ['ROS_DOMAIN_ID'])
 
 
-@pytest.fixture(scope='session')
-def ros_env():
+def _uses_suite(module, session):
+    return any('suite' in getattr(item, 'fixturenames', ()) for item in session.items
+               if getattr(item, 'module', None) is module)
+
+
+@pytest.fixture(scope='module', autouse=True)
+def module_domain(request, ros_domain):
+    """The ROS domain of a module's nodes and clients: the suite's for a module that uses the
+    suite, else a second one of the session's own.
+
+    The suite stays up from the first module that needs it to the end of the session, and it
+    publishes /tf, /joint_states and /graspq/*: a module that starts its own tracker, sim_driver
+    or executor under those names would read the suite's messages as its own, and the suite's
+    tracker would follow that module's ground truth (in a shuffled run: an arm that did not
+    follow its trajectory, a hand 2 m off its forward kinematics)."""
+    if _uses_suite(request.module, request.session):
+        yield ros_domain
+        return
+    own = ros_domain % 101 + 1   # 1-101: domains whose ports stay below the ephemeral range
+    os.environ['ROS_DOMAIN_ID'] = str(own)
+    try:
+        yield own
+    finally:
+        os.environ['ROS_DOMAIN_ID'] = str(ros_domain)
+
+
+@pytest.fixture(scope='module')
+def ros_env(module_domain):
+    """The environment for a module's ROS processes (its ROS domain included)."""
+    _require_ros()
+    return dict(os.environ)
+
+
+def _require_ros():
     if not _ros_ready():
         pytest.skip('ROS environment not sourced (source env.sh)')
-    return dict(os.environ)
 
 
 class Process:
@@ -111,11 +142,11 @@ class Client:
     0.7 s; a SingleThreadedExecutor gets every one.
     """
 
-    def __init__(self, name, single_threaded=False):
+    def __init__(self, name, single_threaded=False, domain_id=None):
         import rclpy
         from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
         self.context = rclpy.Context()
-        self.context.init()
+        self.context.init(domain_id=domain_id)
         self.node = rclpy.create_node(name, context=self.context)
         kind = SingleThreadedExecutor if single_threaded else MultiThreadedExecutor
         self.executor = kind(context=self.context)
@@ -138,12 +169,12 @@ class ActionCaller:
     sending and spinning happen in one thread.
     """
 
-    def __init__(self, action_type, name):
+    def __init__(self, action_type, name, domain_id=None):
         import rclpy
         from rclpy.action import ActionClient
         from rclpy.executors import SingleThreadedExecutor
         self.context = rclpy.Context()
-        self.context.init()
+        self.context.init(domain_id=domain_id)
         self.node = rclpy.create_node('action_caller', context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
@@ -190,9 +221,10 @@ def test_model(tmp_path_factory):
 
 
 @pytest.fixture(scope='session')
-def suite(tmp_path_factory, test_model, ros_env):
+def suite(tmp_path_factory, test_model, ros_domain):
     """The six nodes under `graspq up` in /graspq, with the test model; the data folders are the
     model's folder and the suite's own tmp folder (``tmp``, where tests put hands and models)."""
+    _require_ros()
     pytest.importorskip('rclpy')
     from geometry_msgs.msg import PoseStamped
     from graspq_msgs.action import ExecuteGrasp
@@ -206,8 +238,9 @@ def suite(tmp_path_factory, test_model, ros_env):
             '-p', f'grasp_executor:bag_dir:={bag_dir}', '-p', f'grasp_executor:object_id:={OBJECT}',
             '-p', f'grasp_executor:hand:={HAND}', '-p', 'candidate_generator:max_candidates:=40',
             '-p', 'object_tracker:rate_hz:=20.0']
-    proc = Process(argv, str(tmp / 'up.log'), env=dict(os.environ))
-    client = Client('suite_test_client')
+    # the suite's domain whichever module asks for it first
+    proc = Process(argv, str(tmp / 'up.log'), env=dict(os.environ, ROS_DOMAIN_ID=str(ros_domain)))
+    client = Client('suite_test_client', domain_id=ros_domain)
     info = {}
     try:
         node = client.node
@@ -220,7 +253,7 @@ def suite(tmp_path_factory, test_model, ros_env):
             stage = node.create_client(srv, f'/graspq/{name}')
             assert stage.wait_for_service(timeout_sec=90), proc.output()
             node.destroy_client(stage)
-        action = ActionCaller(ExecuteGrasp, '/graspq/execute_grasp')
+        action = ActionCaller(ExecuteGrasp, '/graspq/execute_grasp', domain_id=ros_domain)
         info['action'] = action
         assert action.wait_for_server(90), proc.output()
         poses = []   # the ranker plans with the tracked pose: wait until the tracker publishes one

@@ -181,16 +181,18 @@ def test_hand_closes_and_place_object(driver):
 
 def test_publish_joint_states_switch(driver):
     assert driver.set_param('publish_joint_states', False).successful
-    time.sleep(0.1)
-    off = _seconds(driver.clocks[-1].clock)   # the driver's time when it had stopped
-    count = len(driver.states)
+    # the driver's time once it has stopped: the last /clock heard 0.5 s after the switch (a
+    # clock message heard at once may be older than the last joint states, on a loaded machine)
     time.sleep(0.5)
+    off = _seconds(driver.clocks[-1].clock)
+    count = len(driver.states)
+    # the simulation goes on (its time runs slower than the wall's on a loaded machine)
+    assert wait_for(lambda: _seconds(driver.clocks[-1].clock) > off + 0.3, 10)
     late = [m for m in driver.states[count:] if _seconds(m.header.stamp) > off]
     assert not late, [_seconds(m.header.stamp) - off for m in late]
-    assert _seconds(driver.clocks[-1].clock) > off + 0.3   # the simulation goes on
     assert driver.set_param('publish_joint_states', True).successful
-    assert wait_for(lambda: len(driver.states) > count + 5, 5)
-    assert _seconds(driver.states[-1].header.stamp) > off + 0.5
+    assert wait_for(lambda: len(driver.states) > count + 5
+                    and _seconds(driver.states[-1].header.stamp) > off + 0.3, 10)
 
 
 def test_a_bad_parameter_exits_with_status_2(tmp_path, ros_env):

@@ -92,18 +92,33 @@ def test_tracked_poses_carry_the_stamp_of_the_ground_truth_they_measured(suite):
     # arrival order instead, a loaded machine let a try plan on the object before it was put back
     node = suite['node']
     truths, tracked = [], []
-    subs = [node.create_subscription(PoseStamped, '/graspq/sim/object_pose_true', truths.append,
-                                     100),
-            node.create_subscription(PoseStamped, '/graspq/object_pose', tracked.append, 100)]
+    truth_sub = node.create_subscription(PoseStamped, '/graspq/sim/object_pose_true',
+                                         truths.append, 100)
+    tracked_sub = node.create_subscription(PoseStamped, '/graspq/object_pose', tracked.append, 100)
     try:
-        assert wait_for(lambda: len(tracked) >= 8, 20)
+        # the two subscriptions match their publishers at different times (CI saw the tracker's
+        # estimates of a truth sent 0.27 s before the truth subscription's first message):
+        # judge only the estimates of truths sent after this test heard its first one
+        assert wait_for(lambda: truths, 20)
+        first = truths[0].header.stamp
+        first = (first.sec, first.nanosec)
+
+        def judged():
+            return [s for s in ((m.header.stamp.sec, m.header.stamp.nanosec) for m in tracked)
+                    if s > first]
+
+        assert wait_for(lambda: len(judged()) >= 5, 30), (len(tracked), len(truths))
+        node.destroy_subscription(tracked_sub)
+        tracked_sub = None
+        # an estimate can arrive before this test's copy of the truth it measured
+        time.sleep(1.0)
     finally:
-        for sub in subs:
-            node.destroy_subscription(sub)
+        for sub in (truth_sub, tracked_sub):
+            if sub is not None:
+                node.destroy_subscription(sub)
     published = {(m.header.stamp.sec, m.header.stamp.nanosec) for m in truths}
-    # the first estimates may measure a truth sent before this test subscribed
-    measured = [(m.header.stamp.sec, m.header.stamp.nanosec) for m in tracked[3:]]
-    assert measured and all(stamp in published for stamp in measured), (measured, published)
+    measured = judged()
+    assert all(stamp in published for stamp in measured), (measured, sorted(published))
 
 
 def test_ranked_grasps_pass_the_executors_checks_at_the_pose_ranked_for(suite):
