@@ -80,3 +80,17 @@
 - {id: cli/up-bad-namespace, argv: [up, --namespace, 'not a namespace'],
    expect: --namespace must look like}
 - {id: cli/up-missing-data-dir, argv: [up, --data-dir, '${missing}'], expect: is not a folder}
+- {id: cli/generate-negative-seed, argv: [generate, --object, box, --hand, barrett, --seed, '-1'],
+   expect: 'argument --seed: must be in \[0, 4294967295\], got -1'}
+- {id: cli/relabel-two-cone-edges, argv: [relabel, '${missing}', --out, '${outside}/r',
+   --cone-edges, '2'], expect: 'argument --cone-edges: must be in \[3, 32\]'}
+- {id: cli/relabel-friction-1e6, argv: [relabel, '${missing}', --out, '${outside}/r', --friction,
+   '1e6'], expect: 'argument --friction: must be in \(0, 10\]'}
+- {id: cli/rank-no-candidates, argv: [rank, --object, box, --hand, barrett, --candidates, '0'],
+   expect: 'argument --candidates: must be in \[1, inf\)'}
+- {id: cli/bag-export-listed-twice, argv: [bag, export, '${bag_listed_twice}', --out,
+   '${outside}/twice.csv'], expect: 'relative_file_paths lists \./box_barrett_18\.mcap twice'}
+- {id: cli/bag-export-out-fifo, argv: [bag, export, '${sample_bag}', --out, '${a_fifo}'],
+   expect: 'a_fifo is a FIFO, not a regular file'}
+- {id: cli/bag-export-out-symlink, argv: [bag, export, '${sample_bag}', --out, '${a_link}'],
+   expect: 'a_link\.csv is a symbolic link, not a regular file'}

@@ -156,6 +156,17 @@ def build(inside, outside):
     name = next(SAMPLE_BAG.glob('*.mcap')).name
     (b / 'escape' / 'metadata.yaml').write_text(md.replace(f'- {name}', '- ../../../etc/hostname'))
     f['bag_escape'] = b / 'escape'
+    (b / 'listed_twice').mkdir()
+    shutil.copy(SAMPLE_BAG / name, b / 'listed_twice')
+    (b / 'listed_twice' / 'metadata.yaml').write_text(md.replace(f'- {name}',
+                                                                 f'- {name}\n  - ./{name}'))
+    f['bag_listed_twice'] = b / 'listed_twice'
+    os.mkfifo(b / 'a_fifo')
+    f['a_fifo'] = b / 'a_fifo'
+    (b / 'a_file.csv').write_text('x')
+    os.symlink(b / 'a_file.csv', b / 'a_link.csv')
+    f['a_link'] = b / 'a_link.csv'
+    f['sample_bag'] = SAMPLE_BAG
     (b / 'garbage.mcap').write_bytes(_garbage(5000, 3))
     f['bag_garbage_mcap'] = b / 'garbage.mcap'
     (b / 'truncated').mkdir()

@@ -2,3 +2,4 @@
 # broken bags of the corpus go through `graspq bag`, cli.yaml: the same reader).
 - {id: replayer/no-metadata, bag: '${bag_no_metadata}', expect: no metadata.yaml}
 - {id: replayer/garbage-mcap, bag: '${bag_garbage_mcap}', expect: not a readable bag}
+- {id: replayer/file-listed-twice, bag: '${bag_listed_twice}', expect: lists .* twice}

@@ -15,6 +15,10 @@ INDEPENDENT_METRICS = ('QA1', 'QB1', 'QB2', 'QB3', 'QC2', 'QD1', 'QD2')
 FRICTION = 0.4
 #: Edges of each linearised friction cone in the wrench space.
 CONE_EDGES = 8
+#: The ranges the metrics accept (docs/reliability.md): 3 edges are the fewest that span a cone,
+#: 32 bound the wrench hull's time; mu above 10 has no pair of real materials.
+MAX_CONE_EDGES = 32
+MAX_FRICTION = 10.0
 
 #: Scores of a try, in graspq_msgs/GraspOutcome order; UNKNOWN = Not valid (thesis 5.5.2).
 SUCCESS, FAIL, UNKNOWN = 'SUCCESS', 'FAIL', 'UNKNOWN'

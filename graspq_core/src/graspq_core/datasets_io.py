@@ -10,6 +10,7 @@ import os
 
 from graspq_core.constants import CLASSES, CLOSURE_FEATURES, METRIC_NAMES
 from graspq_core.errors import InputError
+from graspq_core.files import atomic_write
 
 #: what a ranking knows of a candidate beyond its metrics: force closure and the closure features
 #: (:mod:`graspq_core.closure.features`); NaN in tables written before they were recorded
@@ -85,8 +86,7 @@ def write_tries_csv(rows, path):
     extra = [k for k in (rows[0] if rows else {}) if k not in TRY_COLUMNS]
     columns = list(TRY_COLUMNS) + extra
     path = os.fspath(path)
-    tmp = f'{path}.tmp'
-    with open(tmp, 'w', newline='', encoding='utf-8') as f:
+    with atomic_write(path, 'w', newline='', encoding='utf-8') as f:
         writer = csv.DictWriter(f, fieldnames=columns, extrasaction='raise')
         writer.writeheader()
         for row in rows:
@@ -94,7 +94,6 @@ def write_tries_csv(rows, path):
             if missing:
                 raise InputError(f'try row lacks column(s) {", ".join(missing)}')
             writer.writerow({k: _cell(row.get(k, '')) for k in columns})
-    os.replace(tmp, path)
     return path
 
 

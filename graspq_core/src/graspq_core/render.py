@@ -5,6 +5,8 @@ since the contacts themselves are hidden between finger and object)."""
 import numpy as np
 import pybullet as pb
 
+from graspq_core.files import save_figure
+
 
 def _camera(result, obj, yaw, pitch, distance, world_from_object):
     center = world_from_object[:3, :3] @ np.asarray(obj.center, dtype=float) \
@@ -78,7 +80,7 @@ def render_grasp(result, obj, path, client=None, size=(640, 480), yaw=None, pitc
     FigureCanvasAgg(fig)  # drawn on its own Agg canvas: pyplot's backend is left alone
     ax = fig.add_axes((0, 0, 1, 1))
     draw_grasp(ax, rgb, contacts)
-    fig.savefig(path, dpi=100)
+    save_figure(fig, path, dpi=100)
     return rgb
 
 

@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from graspq_core.errors import InputError
+from graspq_core.files import save_figure
 
 #: m: a rebuilt closure that closes from farther than this from the ranking's pose is reported
 SAME_POSE = 1e-3
@@ -103,5 +104,5 @@ def render_ranking(grasps, object_id, hand_name, path, size=(420, 340), columns=
     fig.suptitle(f'{obj.id} x {hand.name}: the {len(grasps)} best ranked grasps (hand closed; '
                  'contacts red, normals green)', fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 1 - 0.3 / (rows * (height + 40) / 100)))
-    fig.savefig(path, dpi=100)
+    save_figure(fig, path, dpi=100)
     return summary

@@ -3,6 +3,7 @@ dependencies (they load when a subcommand runs). How long it takes is a benchmar
 (``graspq bench startup``), not a test."""
 
 import json
+import math
 import subprocess
 import sys
 
@@ -38,5 +39,19 @@ def test_the_names_the_parser_offers_are_the_librarys():
 def test_the_shipped_catalogue_is_what_the_library_builds():
     from graspq_core.objects.library import CATALOGUE_PATH, catalogue
     shipped = json.loads(CATALOGUE_PATH.read_text())
-    assert json.dumps(shipped) == json.dumps(json.loads(json.dumps(catalogue()))), \
+    built = json.loads(json.dumps(catalogue()))
+    # names and structure exactly; volumes and masses to 1e-12: a mesh's volume is a sum whose
+    # last bit depends on the CPU's vector width (blob_045 differs in the 16th digit between
+    # machines of this kind)
+    assert _same(shipped, built), \
         'regenerate it: graspq_core.objects.library.write_catalogue()'
+
+
+def _same(a, b):
+    if isinstance(a, dict):
+        return isinstance(b, dict) and a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    if isinstance(a, list):
+        return isinstance(b, list) and len(a) == len(b) and all(map(_same, a, b))
+    if isinstance(a, float) and isinstance(b, float):
+        return math.isclose(a, b, rel_tol=1e-12, abs_tol=0.0)
+    return type(a) is type(b) and a == b

@@ -10,6 +10,7 @@ from pathlib import Path
 import yaml
 
 from graspq_core.errors import InputError
+from graspq_core.files import atomic_write
 
 VERSION = 9
 #: Largest metadata.yaml read; a bag of 10,000 tries has one of about 10 kB.
@@ -92,13 +93,11 @@ def dump_yaml(document):
 def write_metadata(bag_dir, document):
     """Write ``metadata.yaml`` atomically (temporary file, fsync, rename)."""
     path = Path(bag_dir) / 'metadata.yaml'
-    tmp = path.with_name('.metadata.yaml.tmp')
-    with open(tmp, 'w', encoding='utf-8') as f:
+    # the rename is the commit point: a reader sees the old or the new file list, never half
+    with atomic_write(path, 'w', encoding='utf-8') as f:
         f.write(dump_yaml(document))
         f.flush()
         os.fsync(f.fileno())
-    # the rename is the commit point: a reader sees the old or the new file list, never half
-    os.replace(tmp, path)
 
 
 def read_metadata(bag_dir):
@@ -127,4 +126,11 @@ def read_metadata(bag_dir):
         # a bag lists files of its own folder; a metadata.yaml cannot point the reader elsewhere
         if Path(name).is_absolute() or '..' in Path(name).parts:
             raise InputError(f'{path}: relative_file_paths names a file outside the bag')
+    # one file listed twice would be read twice: every try exported, relabelled, learnt twice
+    seen = set()
+    for name in files:
+        key = os.path.normpath(name)
+        if key in seen:
+            raise InputError(f'{path}: relative_file_paths lists {name} twice')
+        seen.add(key)
     return info

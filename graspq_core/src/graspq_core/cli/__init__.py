@@ -4,11 +4,11 @@ Each module in :data:`COMMAND_MODULES` has ``register(subparsers)``, which adds 
 sets ``func`` (called with the parsed namespace, returning an exit status).
 """
 
-import argparse
 import importlib
 import sys
 
 from graspq_core import __version__
+from graspq_core.cli.ranges import OneLineParser
 from graspq_core.errors import GraspqError
 
 COMMAND_MODULES = (
@@ -32,7 +32,7 @@ COMMAND_MODULES = (
 
 def build_parser():
     """Build the argument parser with every subcommand registered."""
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog='graspq',
         description='graspq: which grasps will hold. Candidates, quality metrics, simulated '
                     'execution, success prediction and hand evaluation.')
@@ -46,7 +46,10 @@ def build_parser():
 def main(argv=None):
     """Entry point of the ``graspq`` console script; returns the exit status."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:   # --help (0) or a bad argument (2, one line already printed)
+        return exc.code if isinstance(exc.code, int) else 2
     if not getattr(args, 'func', None):
         parser.print_help()
         return 2

@@ -8,6 +8,7 @@ import json
 from graspq_core.cli import object_options
 from graspq_core.engine import add_engine_arguments, engine_choice
 from graspq_core.errors import GraspqError, InputError
+from graspq_core.cli.ranges import COUNT, SEED, SHARE
 
 
 def _print_summary(args, summary, lines):
@@ -121,9 +122,9 @@ def register(subparsers):
     common(p)
     p.add_argument('--families', default='',
                    help='comma-separated distribution families (default: the thesis\'s seven)')
-    p.add_argument('--fit-samples', type=int, default=20000,
+    p.add_argument('--fit-samples', type=COUNT, default=20000,
                    help='fit on at most this many values per metric (default 20000)')
-    p.add_argument('--seed', type=int, default=0, help='seed of the fit subsample')
+    p.add_argument('--seed', type=SEED, default=0, help='seed of the fit subsample')
     p.add_argument('--by', default='hand',
                    help='also tabulate statistics per value of this column (default hand)')
     p.set_defaults(func=_variability)
@@ -131,7 +132,7 @@ def register(subparsers):
     p = sub.add_parser('correlation', help='Pearson / Spearman matrices and redundant groups '
                                            '(4.4)')
     common(p)
-    p.add_argument('--cut', type=float, default=0.7,
+    p.add_argument('--cut', type=SHARE, default=0.7,
                    help='|rho| from which metrics count as redundant (default 0.7)')
     p.add_argument('--method', choices=('spearman', 'pearson'), default='spearman',
                    help='matrix the groups are built from (default spearman)')
@@ -141,13 +142,13 @@ def register(subparsers):
     common(p, data=False)
     object_options.add_object_arguments(p)
     p.add_argument('--hand', required=True, help='hand name')
-    p.add_argument('--references', type=int, default=20,
+    p.add_argument('--references', type=COUNT, default=20,
                    help='reference grasps in force closure (default 20)')
-    p.add_argument('--variations', type=int, default=50,
+    p.add_argument('--variations', type=COUNT, default=50,
                    help='pose variations per reference (default 50)')
-    p.add_argument('--candidates', type=int, default=200,
+    p.add_argument('--candidates', type=COUNT, default=200,
                    help='candidates generated to draw the references from (default 200)')
-    p.add_argument('--seed', type=int, default=0)
+    p.add_argument('--seed', type=SEED, default=0)
     p.add_argument('--thresholds', default=None,
                    help='graspq-thresholds/1 file (e.g. thresholds_percentiles.json from analyze '
                         'variability); default: the thesis\'s P10 / P90')

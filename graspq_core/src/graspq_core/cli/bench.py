@@ -8,6 +8,7 @@ import argparse
 import importlib
 
 from graspq_core.errors import InputError
+from graspq_core.cli.ranges import SECONDS, OneLineParser
 
 
 def _benches():
@@ -26,9 +27,9 @@ def _run(args):
     if args.bench not in benches:
         raise InputError(f'unknown benchmark {args.bench!r} (known: {", ".join(benches)})')
     module = importlib.import_module(f'graspq_bench.{benches[args.bench]}')
-    parser = argparse.ArgumentParser(prog=f'graspq bench {args.bench}')
+    parser = OneLineParser(prog=f'graspq bench {args.bench}')
     parser.add_argument('--json', action='store_true', default=args.json)
-    parser.add_argument('--seconds', type=float, default=args.seconds)
+    parser.add_argument('--seconds', type=SECONDS, default=args.seconds)
     if hasattr(module, 'add_arguments'):
         module.add_arguments(parser)
     extra = parser.parse_args(args.options)
@@ -49,7 +50,7 @@ def register(subparsers):
         + '. Options after NAME go to that benchmark.')
     parser.add_argument('bench', metavar='NAME', help='which benchmark')
     parser.add_argument('--json', action='store_true', help='print the figures as JSON')
-    parser.add_argument('--seconds', type=float, default=None,
+    parser.add_argument('--seconds', type=SECONDS, default=None,
                         help='time budget per measured stage (default: the bench decides)')
     parser.add_argument('options', nargs=argparse.REMAINDER,
                         help="the benchmark's own options")

@@ -7,6 +7,7 @@ from graspq_core.cli.object_options import (add_object_arguments, add_sampler_ar
                                             mass_options, object_names)
 from graspq_core.engine import add_engine_arguments, engine_choice
 from graspq_core.errors import InputError
+from graspq_core.cli.ranges import COUNT, SEED
 
 
 def _split(text):
@@ -60,14 +61,14 @@ def register(subparsers):
     add_object_arguments(p, many=True)
     p.add_argument('--hands', required=True, help='comma-separated hand names')
     p.add_argument('--out', required=True, help='output folder')
-    p.add_argument('--per-object', type=int, default=8, help='candidates per object and hand')
-    p.add_argument('--orientations', type=int, default=2, help='gravity vectors per candidate')
+    p.add_argument('--per-object', type=COUNT, default=8, help='candidates per object and hand')
+    p.add_argument('--orientations', type=COUNT, default=2, help='gravity vectors per candidate')
     p.add_argument('--weights', default='light,heavy', help='object variants')
-    p.add_argument('--generate', type=int, default=200, help='candidates generated per run')
+    p.add_argument('--generate', type=COUNT, default=200, help='candidates generated per run')
     add_sampler_argument(p)
     p.add_argument('--select', choices=('random', 'best', 'stratified'), default='stratified')
     p.add_argument('--tries', default='3-5', help='valid tries per cluster, MIN-MAX')
-    p.add_argument('--seed', type=int, default=0)
+    p.add_argument('--seed', type=SEED, default=0)
     add_engine_arguments(p)
     p.add_argument('--stream', action='store_true',
                    help='record pose and joint streams in the bags (bigger bags)')
@@ -102,9 +103,9 @@ def register_physics(subparsers):
                     'candidate, the success rate of N perturbed dynamic simulations of the lift '
                     'protocol (Kappler et al. 2015 style baseline).')
     p.add_argument('--data', required=True, help='campaign folder (with tries.csv and runs/)')
-    p.add_argument('--n', type=int, default=30, help='simulations per candidate (default 30)')
+    p.add_argument('--n', type=COUNT, default=30, help='simulations per candidate (default 30)')
     p.add_argument('--objects', help='only these objects (e.g. the held-out test objects)')
-    p.add_argument('--seed', type=int, default=0)
+    p.add_argument('--seed', type=SEED, default=0)
     add_engine_arguments(p)
     p.add_argument('--json', action='store_true')
     p.set_defaults(func=_physics)

@@ -6,6 +6,7 @@ import sys
 from graspq_core.cli.object_options import add_object_arguments, add_sampler_argument, object_spec
 from graspq_core.engine import add_engine_arguments, engine_choice, summary_line
 from graspq_core.errors import InputError
+from graspq_core.cli.ranges import COUNT, SEED
 
 
 def _execute(args):
@@ -67,22 +68,22 @@ def register(subparsers):
     add_object_arguments(p)
     add_sampler_argument(p)
     p.add_argument('--hand', required=True, help='hand name or folder')
-    p.add_argument('--top', type=int, help='candidates to execute (default 5)')
+    p.add_argument('--top', type=COUNT, help='candidates to execute (default 5)')
     p.add_argument('--candidates', metavar='TABLE',
                    help='a candidates.csv (graspq generate) to pick from, instead of generating')
-    p.add_argument('--generate', type=int, default=200,
+    p.add_argument('--generate', type=COUNT, default=200,
                    help='candidates to generate when no table is given (default 200)')
     p.add_argument('--select', choices=('random', 'best', 'stratified', 'predicted'),
                    default='best', help='how candidates are picked (default best; predicted: '
                                         'by the ranking model, as graspq rank orders them)')
     p.add_argument('--model', help='model directory for --select predicted (default: shipped)')
-    p.add_argument('--orientations', type=int, default=1,
+    p.add_argument('--orientations', type=COUNT, default=1,
                    help='most probable stable poses (gravity vectors) to try (default 1)')
     p.add_argument('--orientation-ids', metavar='I,J',
                    help='exactly these stable poses (indices, most probable first) instead')
     p.add_argument('--weights', default='light', help='object variants, e.g. light,heavy')
     p.add_argument('--tries', default='3-5', help='valid tries per cluster, MIN-MAX (default 3-5)')
-    p.add_argument('--seed', type=int, default=0)
+    p.add_argument('--seed', type=SEED, default=0)
     p.add_argument('--bag', help='bag folder (created, or appended to when resuming)')
     p.add_argument('--out', help='folder of tries.csv (default: the bag\'s parent)')
     p.add_argument('--config', help='YAML file overriding simulation/config.yaml')

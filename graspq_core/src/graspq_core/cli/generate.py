@@ -6,6 +6,7 @@ import os
 from graspq_core.cli.object_options import add_object_arguments, add_sampler_argument, object_spec
 from graspq_core.engine import add_engine_arguments, engine_choice
 from graspq_core.errors import InputError
+from graspq_core.cli.ranges import COUNT, SEED
 
 
 def _params(args):
@@ -91,8 +92,8 @@ def _common(p):
     add_object_arguments(p, variant=True)
     add_sampler_argument(p)
     p.add_argument('--hand', required=True, help='hand name (graspq hands list) or folder')
-    p.add_argument('--max', type=int, default=1000, help='candidate cap (default 1000)')
-    p.add_argument('--seed', type=int, default=0)
+    p.add_argument('--max', type=COUNT, default=1000, help='candidate cap (default 1000)')
+    p.add_argument('--seed', type=SEED, default=0)
     p.add_argument('--method', choices=('rays', 'random'), default='rays',
                    help='the thesis sampler: approach rays or random surface points')
     p.add_argument('--json', action='store_true', help='print one JSON summary on stdout')
@@ -110,8 +111,8 @@ def register(subparsers):
                    help='candidate id: one a ranking handed out here (graspq rank, RankGrasps, '
                         'the demo; rebuilt as ranked), else one of the generated table')
     p.add_argument('--out', required=True, help='PNG file')
-    p.add_argument('--width', type=int, default=640)
-    p.add_argument('--height', type=int, default=480)
+    p.add_argument('--width', type=COUNT, default=640)
+    p.add_argument('--height', type=COUNT, default=480)
     p.add_argument('--yaw', type=float, default=None,
                    help='camera yaw, degrees (default: across the approach axis)')
     p.add_argument('--pitch', type=float, default=None, help='camera pitch, degrees (default -25)')

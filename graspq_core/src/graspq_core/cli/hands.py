@@ -5,6 +5,7 @@ import json
 
 from graspq_core.cli import object_options
 from graspq_core.engine import add_engine_arguments, engine_choice
+from graspq_core.cli.ranges import COUNT, SEED, integer
 
 
 def list_hands():
@@ -118,16 +119,16 @@ def _sweep(args):
 def _evaluation_options(p, sensitivity_default):
     object_options.add_object_arguments(p, many=True)
     p.add_argument('--out', required=True, help='output folder (tables, report.md, PNGs, CSVs)')
-    p.add_argument('--candidates', type=int, default=100,
+    p.add_argument('--candidates', type=COUNT, default=100,
                    help='candidates per hand and object (default 100; thesis 1000)')
     p.add_argument('--model', default=None,
                    help='success model directory (default: the shipped model)')
     add_engine_arguments(p)
-    p.add_argument('--seed', type=int, default=0)
-    p.add_argument('--sensitivity-references', type=int, default=sensitivity_default,
+    p.add_argument('--seed', type=SEED, default=0)
+    p.add_argument('--sensitivity-references', type=integer(0), default=sensitivity_default,
                    help=f'references per hand and object for GSI_N (default '
                         f'{sensitivity_default}; thesis 20; 0 skips)')
-    p.add_argument('--sensitivity-variations', type=int, default=20,
+    p.add_argument('--sensitivity-variations', type=COUNT, default=20,
                    help='pose variations per reference (default 20; thesis 50)')
     p.add_argument('--json', action='store_true', help='print one JSON summary on stdout')
 
@@ -141,10 +142,11 @@ def register(subparsers):
     p = sub.add_parser('constants',
                        help='recompute area_max and volume_max (Monte Carlo) of a hand')
     p.add_argument('hand', help='hand name or folder')
-    p.add_argument('--objects', type=int, default=12, help='random primitive objects (default 12)')
-    p.add_argument('--per-object', type=int, default=40,
+    p.add_argument('--objects', type=COUNT, default=12,
+                   help='random primitive objects (default 12)')
+    p.add_argument('--per-object', type=COUNT, default=40,
                    help='random candidates closed per object (default 40)')
-    p.add_argument('--seed', type=int, default=0)
+    p.add_argument('--seed', type=SEED, default=0)
     p.add_argument('--write', action='store_true', help="store the values in the hand's hand.yaml")
     p.add_argument('--json', action='store_true', help='print JSON')
     p.set_defaults(func=_constants)

@@ -4,6 +4,7 @@ import json
 import sys
 
 from graspq_core.constants import SPLITS
+from graspq_core.cli.ranges import HELD_OUT_SHARE, SEED, integer
 
 
 def _load_tries(paths):
@@ -228,9 +229,10 @@ def register(subparsers):
     p.add_argument('--out', required=True, metavar='MODEL', help='model directory to write')
     p.add_argument('--split', choices=SPLITS, default='objects',
                    help='what the test split holds out (default: objects)')
-    p.add_argument('--test-size', type=float, default=0.2, help='share held out (default 0.2)')
+    p.add_argument('--test-size', type=HELD_OUT_SHARE, default=0.2,
+                   help='share held out (default 0.2)')
     p.add_argument('--test-hand', default=None, help="held-out hand for --split hand")
-    p.add_argument('--seed', type=int, default=0)
+    p.add_argument('--seed', type=SEED, default=0)
     p.add_argument('--classifier', default='auto',
                    help="zoo classifier name or 'auto' (best by grouped CV; default)")
     p.add_argument('--features', default='QM',
@@ -244,7 +246,7 @@ def register(subparsers):
     p.add_argument('--scoring', default='accuracy', choices=('accuracy', 'roc_auc', 'neg_log_loss'),
                    help='what the classifier search maximises (default accuracy, as the thesis; '
                         'roc_auc for a ranking model: the order of the predictions)')
-    p.add_argument('--folds', type=int, default=5,
+    p.add_argument('--folds', type=integer(2), default=5,
                    help='grouped CV folds for the search and calibration (default 5)')
     p.add_argument('--calibration', default='sigmoid', choices=('sigmoid', 'isotonic'),
                    help='calibration of the probabilities on held-out groups (isotonic wants '
@@ -267,10 +269,10 @@ def register(subparsers):
                    help='comma-separated zoo classifiers and/or lambdarank')
     p.add_argument('--features', default='QFOGC',
                    choices=('QM', 'QMO', 'QMG', 'QMOG', 'QFOG', 'QFOGC'))
-    p.add_argument('--folds', type=int, default=5, help='object folds (default 5)')
-    p.add_argument('--test-size', type=float, default=0.2,
+    p.add_argument('--folds', type=integer(2), default=5, help='object folds (default 5)')
+    p.add_argument('--test-size', type=HELD_OUT_SHARE, default=0.2,
                    help='share of objects graspq train holds out (left out here; default 0.2)')
-    p.add_argument('--seed', type=int, default=0)
+    p.add_argument('--seed', type=SEED, default=0)
     p.add_argument('--json', action='store_true')
     p.set_defaults(func=_rankers)
 
@@ -286,10 +288,11 @@ def register(subparsers):
     p.add_argument('--out', required=True, metavar='DIR', help='report directory')
     p.add_argument('--split', choices=SPLITS, default=None,
                    help="what the test split holds out (default: the model's, else objects)")
-    p.add_argument('--seed', type=int, default=None, help="default: the model's, else 0")
+    p.add_argument('--seed', type=SEED, default=None, help="default: the model's, else 0")
     p.add_argument('--grid', default='small', choices=('full', 'small', 'none'),
                    help='hyper-parameter grid of every search (default small)')
-    p.add_argument('--folds', type=int, default=10, help='CV folds on the training split')
+    p.add_argument('--folds', type=integer(2), default=10,
+                   help='CV folds on the training split')
     p.add_argument('--classifiers', default=None,
                    help='comma-separated subset of the seven classifiers (default all)')
     p.add_argument('--json', action='store_true', help='print a JSON summary')

@@ -5,6 +5,7 @@ import json
 import sys
 
 from graspq_core.errors import InputError
+from graspq_core.cli.ranges import COUNT, PERCENTILE, integer, real
 
 
 #: Largest JSON input of ``graspq metrics`` (bytes): 10,000 grasps of 20 contacts is ~10 MB.
@@ -115,9 +116,10 @@ def register(subparsers):
                         help='JSON grasp or array of grasps; - for stdin (default)')
     parser.add_argument('--thresholds', default=None, metavar='FILE',
                         help='thresholds file for normalisation (default: thesis P10/P90)')
-    parser.add_argument('--jobs', type=int, default=None,
+    parser.add_argument('--jobs', type=COUNT, default=None,
                         help='worker processes for batches (default: all cores)')
-    parser.add_argument('--indent', type=int, default=None, help='indent the JSON output')
+    parser.add_argument('--indent', type=integer(0, 16), default=None,
+                        help='indent the JSON output')
     parser.add_argument('--json', action='store_true',
                         help='accepted for uniformity: the output is always JSON')
     parser.set_defaults(func=_metrics)
@@ -131,9 +133,12 @@ def register(subparsers):
     derive.add_argument('table', help='CSV table with metric columns; - for stdin')
     derive.add_argument('--method', choices=('percentiles', 'range', 'mean_std'),
                         default='percentiles', help='how to pick T_min, T_max')
-    derive.add_argument('--low', type=float, default=10.0, help='lower percentile (default 10)')
-    derive.add_argument('--high', type=float, default=90.0, help='upper percentile (default 90)')
-    derive.add_argument('--k', type=float, default=1.0, help='std multiple for mean_std')
+    derive.add_argument('--low', type=PERCENTILE, default=10.0,
+                        help='lower percentile (default 10)')
+    derive.add_argument('--high', type=PERCENTILE, default=90.0,
+                        help='upper percentile (default 90)')
+    derive.add_argument('--k', type=real(0.0, low_open=True), default=1.0,
+                        help='std multiple for mean_std')
     derive.add_argument('-o', '--output', metavar='FILE', help='write the thresholds JSON here')
     derive.add_argument('--json', action='store_true', help='also print the JSON on stdout')
     derive.set_defaults(func=_derive)

@@ -4,6 +4,7 @@ import json
 
 from graspq_core.cli import object_options
 from graspq_core.constants import VARIANTS
+from graspq_core.cli.ranges import real
 
 
 def _catalogue():
@@ -62,7 +63,7 @@ def register(subparsers):
     p_show.add_argument('--mass', type=float, default=None,
                         help='mass, kg: needed by a mesh path (or --density)')
     p_show.add_argument('--density', type=float, default=None, help='density, kg/m^3')
-    p_show.add_argument('--scale', type=float, default=1.0,
+    p_show.add_argument('--scale', type=real(0.0, low_open=True), default=1.0,
                         help='mesh units to metres (0.001 for mm)')
     p_show.add_argument('--json', action='store_true', help='print JSON only')
     p_show.set_defaults(func=_show)

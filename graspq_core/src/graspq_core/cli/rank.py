@@ -6,6 +6,7 @@ import math
 
 from graspq_core.cli import object_options
 from graspq_core.errors import InputError
+from graspq_core.cli.ranges import COUNT, SEED, SHARE, integer
 
 
 def _pose(text):
@@ -115,13 +116,13 @@ def register(subparsers):
     p.add_argument('--hand', required=True, help='hand name or folder')
     p.add_argument('--pose', help='object pose in the world frame, x,y,z,qx,qy,qz,qw (default: '
                                   "stable pose --orientation resting on the executor's table)")
-    p.add_argument('--orientation', type=int, default=0,
+    p.add_argument('--orientation', type=integer(0), default=0,
                    help='stable pose index when no --pose is given (default 0, most probable)')
-    p.add_argument('--top', type=int, default=10, help='grasps to return (default 10)')
-    p.add_argument('--candidates', type=int, default=200, help='candidates to generate')
-    p.add_argument('--min-success', type=float, default=0.0,
+    p.add_argument('--top', type=COUNT, default=10, help='grasps to return (default 10)')
+    p.add_argument('--candidates', type=COUNT, default=200, help='candidates to generate')
+    p.add_argument('--min-success', type=SHARE, default=0.0,
                    help='drop grasps predicted below this success probability')
-    p.add_argument('--seed', type=int, default=0)
+    p.add_argument('--seed', type=SEED, default=0)
     p.add_argument('--model', help='model directory (default: the shipped ranking model)')
     p.add_argument('--include-unreachable', action='store_true',
                    help='do not drop grasps the arm cannot execute at the pose')

@@ -2,6 +2,7 @@
 tries."""
 
 import json
+from graspq_core.cli.ranges import CONE_EDGES, FRICTION
 
 
 def _run(args):
@@ -31,8 +32,10 @@ def register(subparsers):
     parser.add_argument('bag', help='input bag (folder or .mcap)')
     parser.add_argument('--out', required=True, help='output bag folder (must not exist)')
     parser.add_argument('--model', help='model directory for new predictions')
-    parser.add_argument('--friction', type=float, default=0.4, help='Coulomb friction (> 0)')
-    parser.add_argument('--cone-edges', type=int, default=8, help='friction cone edges (>= 3)')
+    parser.add_argument('--friction', type=FRICTION, default=0.4,
+                        help='Coulomb friction, in (0, 10]')
+    parser.add_argument('--cone-edges', type=CONE_EDGES, default=8,
+                        help='friction cone edges, 3 to 32')
     parser.add_argument('--table', help='try table to write (default: OUT_tries.csv)')
     parser.add_argument('--json', action='store_true', help='print a JSON summary')
     parser.set_defaults(func=_run)

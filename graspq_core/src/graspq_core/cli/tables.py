@@ -6,6 +6,7 @@ import time
 from graspq_core.cli import object_options
 from graspq_core.engine import add_engine_arguments, engine_choice
 from graspq_core.errors import InputError
+from graspq_core.cli.ranges import COUNT, SEED, integer
 
 
 def _build(args):
@@ -54,10 +55,10 @@ def register(subparsers):
     object_options.add_object_arguments(b, repeat=True)
     object_options.add_sampler_argument(b)
     b.add_argument('--hand', action='append', required=True, help='hand name (repeatable)')
-    b.add_argument('--candidates', type=int, default=200,
+    b.add_argument('--candidates', type=COUNT, default=200,
                    help='candidates per table (RankGrasps max_candidates; default 200)')
-    b.add_argument('--seed', type=int, default=0)
-    b.add_argument('--orientation', type=int, action='append',
+    b.add_argument('--seed', type=SEED, default=0)
+    b.add_argument('--orientation', type=integer(0), action='append',
                    help='resting pose index to close in (repeatable; default 0, most probable)')
     add_engine_arguments(b)
     b.add_argument('--json', action='store_true')

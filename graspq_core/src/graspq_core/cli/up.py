@@ -21,6 +21,7 @@ from typing import Any
 
 from graspq_core.cli.run import find_executable, package_prefix
 from graspq_core.errors import InputError
+from graspq_core.cli.ranges import SECONDS, integer
 
 SUITE = ('object_tracker', 'candidate_generator', 'metric_evaluator', 'success_predictor',
          'grasp_ranker', 'grasp_executor')
@@ -287,7 +288,7 @@ def register(subparsers):
                         help="the executor's robot: 'sim' (simulated in the executor, the "
                              "default) or 'ros' (driven through controller topics; starts "
                              'sim_driver, graspq\'s pybullet robot behind those topics)')
-    parser.add_argument('--grace', type=float, default=10.0, help='seconds to wait on Ctrl-C')
-    parser.add_argument('--max-restarts', type=int, default=3,
+    parser.add_argument('--grace', type=SECONDS, default=10.0, help='seconds to wait on Ctrl-C')
+    parser.add_argument('--max-restarts', type=integer(0), default=3,
                         help='restarts per node before the suite stops (default 3)')
     parser.set_defaults(func=_run)

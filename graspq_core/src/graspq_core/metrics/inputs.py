@@ -12,6 +12,7 @@ import numbers
 
 import numpy as np
 
+from graspq_core.constants import MAX_CONE_EDGES, MAX_FRICTION
 from graspq_core.errors import InputError
 from graspq_core.types import Joint
 
@@ -24,11 +25,9 @@ _JOINT_TYPES = frozenset(REVOLUTE_TYPES + PRISMATIC_TYPES)
 #: make the metrics run for minutes or allocate gigabytes. Every metric's memory is linear in the
 #: number of contacts; the wrench hull's time grows faster (see :mod:`.wrench_space`).
 MAX_CONTACTS = 10_000
-MAX_CONE_EDGES = 32
 MAX_JOINTS = 64
 #: Physical ranges: coordinates and lengths in metres, the friction coefficient mu.
 MAX_COORDINATE = 1e4
-MAX_FRICTION = 10.0
 
 
 @dataclass

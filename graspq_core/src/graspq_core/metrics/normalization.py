@@ -20,6 +20,7 @@ import numpy as np
 
 from graspq_core.constants import METRIC_NAMES
 from graspq_core.errors import InputError
+from graspq_core.files import atomic_write
 
 GRADES = ('bad', 'fair', 'good', 'great')
 METHODS = ('percentiles', 'range', 'mean_std')
@@ -288,7 +289,8 @@ class Normalizer:
         return doc
 
     def to_file(self, path):
-        Path(path).write_text(json.dumps(self.to_dict(), indent=2) + '\n')
+        with atomic_write(path) as handle:
+            handle.write(json.dumps(self.to_dict(), indent=2) + '\n')
 
     # ---------------------------------------------------------------- applying
 
