@@ -78,7 +78,8 @@ def test_what_the_controller_says_ends_the_try_with_its_reason(fjt, fault, reaso
         result = execute(fjt, one_try(), timeout=120)
     finally:
         set_fault(fjt['node'], '')
-    assert result.success and result.tries, result.message
+    # no valid try: the goal says it fell short, with the tries it made
+    assert not result.success and 'fell short' in result.message and result.tries, result.message
     assert {t.reason for t in result.tries} == {reason}, [t.reason for t in result.tries]
     assert all(t.score.value == 0 for t in result.tries)   # UNKNOWN: Not valid
     # the executor said why, with the controller's own words
@@ -111,7 +112,7 @@ def test_a_goal_cancelled_by_someone_else_ends_the_try_not_valid(fjt):
         stop.set()
         thread.join(10)
     assert cancels, 'no arm goal was cancelled'
-    assert result.success and result.tries, result.message
+    assert not result.success and 'fell short' in result.message and result.tries, result.message
     assert {t.reason for t in result.tries} == {'trajectory_cancelled'}, \
         [t.reason for t in result.tries]
     # and the next goal runs through the action again

@@ -109,7 +109,9 @@ def test_the_ros_backend_scores_a_grasp_as_the_sim_backend_does(rosb, name):
     expected = sim_outcome(candidate)
     feedback = []
     result = execute(rosb, goal_of(candidate), feedback=feedback, timeout=300)
-    assert result.success, result.message
+    # a goal with no valid try falls short of its one valid try, and says so
+    assert result.success == (expected[0] != 'UNKNOWN'), (result.message, expected)
+    assert result.success or result.message.startswith('fell short'), result.message
     # a Not valid try is tried again (at most 3 times): each ends as the sim backend's did
     assert result.tries and all(t.reason == expected[1] for t in result.tries), \
         ([t.reason for t in result.tries], expected)              # the reason fixes the score

@@ -353,7 +353,10 @@ def test_a_try_predicted_below_the_goals_threshold_is_released_instead_of_lifted
     goal.abort_below_success = 1.0   # no prediction reaches 1: every closed try is released
     feedback = []
     result = _execute(suite, goal, feedback)
-    assert result.success, result.message
+    # every try Not valid: the goal falls short of its one valid try and says so
+    assert not result.success and result.message.startswith('fell short: 0 valid tries'), \
+        result.message
+    assert result.cluster_label.value == GraspClass.UNLABELED
     # Not valid tries do not count for the stopping rule: the executor tries again, up to its cap
     assert result.tries and len(result.predicted_success) == len(result.tries)
     for t, p in zip(result.tries, result.predicted_success):
@@ -379,6 +382,32 @@ def test_cancel_mid_protocol_releases_and_stops(suite):
     # the executor is usable again afterwards
     again = _execute(suite, _top_down_goal(1, 1))
     assert again.success and len(again.tries) == 1
+
+
+def test_goals_sent_at_once_queue_and_none_loses_tries_to_another(suite):
+    """Three goals from one client at once, and a fourth cancelled while it waits: each of the
+    three gets its valid tries (tracked poses are served while goals wait; issue #27 saw the
+    first goal's tries end no_pose_estimate), the cancelled one ends at once with none."""
+    action = suite['action']
+    handles = [action.send(_top_down_goal(2, 2), None, 30) for _ in range(4)]
+    assert all(h is not None and h.accepted for h in handles)
+    results = [h.get_result_async() for h in handles]
+    cancel = handles[3].cancel_goal_async()
+    assert action.until(cancel.done, 30) and cancel.result().goals_canceling
+    # the waiting goal ends as soon as it is cancelled, before the first goal has finished
+    assert action.until(results[3].done, 30)
+    assert results[3].result().status == 5 and not results[3].result().result.tries  # CANCELED
+    assert not results[0].done()
+    assert action.until(lambda: all(r.done() for r in results), 600)
+    ids = set()
+    for r in results[:3]:
+        result = r.result().result
+        assert r.result().status == 4 and result.success, result.message   # SUCCEEDED
+        valid = [t for t in result.tries if t.score.value in (1, 2)]
+        assert len(valid) >= 2, [(t.score.value, t.reason) for t in result.tries]
+        assert 'no_pose_estimate' not in {t.reason for t in result.tries}
+        ids |= {t.try_id for t in result.tries}
+    assert len(ids) == sum(len(r.result().result.tries) for r in results[:3])
 
 
 def test_replay_into_the_evaluator_matches_recorded_metrics(suite, tmp_path):

@@ -19,9 +19,16 @@ so a bad goal aborts with one line and the next good goal runs. An error inside 
 goal with the tries done and rebuilds the scene for the next goal. On SIGINT / SIGTERM the running
 goal stops after its current step (the object released), is aborted with the tries done, and the
 node exits.
+
+Goals queue: one runs at a time (there is one robot), the others wait in order of acceptance
+without holding an executor thread, so tracked poses, feedback and cancels are served while any
+number of goals wait (a waiting goal that blocked a thread starved the tracked-pose subscription
+of a 2-core machine: the running goal's tries ended ``no_pose_estimate``). A waiting goal that is
+cancelled ends at once, with no tries. A goal that gets fewer than ``min_tries`` valid tries is
+aborted with the tries it got, label UNLABELED, and says that it fell short and why.
 """
 
-from collections import OrderedDict
+from collections import Counter, OrderedDict, deque
 import os
 import threading
 import time
@@ -35,7 +42,7 @@ from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.time import Time
 
-from graspq_core.constants import GRASP_CLASSES, PROTOCOL_STEPS, SCORES
+from graspq_core.constants import GRASP_CLASSES, PROTOCOL_STEPS, SCORES, UNKNOWN
 from graspq_core.errors import GraspqError, InputError
 from graspq_core.simulation.mount import ARM_JOINTS
 from graspq_nodes import conversions as cv
@@ -143,11 +150,14 @@ class GraspExecutor(GuardedNode):
         if self._operator:
             self.guarded_service(TryVerdict, names.TRY_VERDICT, self._on_verdict,
                                  callback_group=topics)
+        self._queue_lock = threading.Lock()
+        self._running = None                # the goal handle that has the robot
+        self._waiting = deque()             # accepted goals, in order
+        self._dequeued = set()              # goal ids of waiting goals cancelled: end at once
         self._action = ActionServer(
             self, ExecuteGrasp, names.EXECUTE_GRASP, self._execute,
-            goal_callback=self._on_goal,
-            cancel_callback=lambda handle: CancelResponse.ACCEPT,
-            callback_group=MutuallyExclusiveCallbackGroup())  # one goal runs at a time
+            goal_callback=self._on_goal, handle_accepted_callback=self._on_accepted,
+            cancel_callback=self._on_cancel, callback_group=MutuallyExclusiveCallbackGroup())
 
     # --- topics ---------------------------------------------------------------------------------
     def _on_tracked(self, msg):
@@ -338,6 +348,50 @@ class GraspExecutor(GuardedNode):
     def _on_goal(self, goal):
         return GoalResponse.REJECT if self.stopping.is_set() else GoalResponse.ACCEPT
 
+    # --- the goal queue: one goal has the robot, the others wait without a thread --------------
+    def _on_accepted(self, handle):
+        with self._queue_lock:
+            if self._running is None:
+                self._running = handle
+            else:
+                self._waiting.append(handle)
+                self.get_logger().info(f'goal queued behind {len(self._waiting)} other(s)')
+                return
+        handle.execute()
+
+    def _on_cancel(self, handle):
+        with self._queue_lock:
+            if handle in self._waiting:
+                self._waiting.remove(handle)
+                self._dequeued.add(_goal_key(handle))
+            else:
+                handle = None
+        if handle is not None:
+            handle.execute()   # ends at once: it sees its cancel (_end_dequeued)
+        return CancelResponse.ACCEPT
+
+    def _start_next(self, finished):
+        with self._queue_lock:
+            if self._running is None or _goal_key(self._running) != _goal_key(finished):
+                return
+            self._running = self._waiting.popleft() if self._waiting else None
+            following = self._running
+        if following is not None:
+            following.execute()
+
+    def _end_dequeued(self, handle):
+        # the cancel request is accepted before the goal's state becomes CANCELING
+        deadline = time.monotonic() + 5.0
+        while not handle.is_cancel_requested and time.monotonic() < deadline:
+            time.sleep(0.01)
+        result = ExecuteGrasp.Result(success=False, message='cancelled before it ran (0 tries)')
+        result.bag_path = self.bag_path
+        if handle.is_cancel_requested:
+            handle.canceled()
+        else:
+            handle.abort()
+        return result
+
     def _candidate(self, goal):
         c = goal.candidate
         if not c.hand_pose.header.frame_id:
@@ -378,21 +432,38 @@ class GraspExecutor(GuardedNode):
         return candidate, variant, rule, world, kin
 
     def _execute(self, handle):
-        with self.busy():
-            try:
-                return self._execute_goal(handle)
-            except Exception as exc:  # noqa: BLE001 - no goal ends the node
-                message = self.report('execute_grasp', exc)
-                result = ExecuteGrasp.Result(success=False, message=message)
-                result.bag_path = self.bag_path
-                handle.abort()
-                return result
+        with self._queue_lock:
+            dequeued = _goal_key(handle) in self._dequeued
+            self._dequeued.discard(_goal_key(handle))
+        if dequeued:
+            return self._end_dequeued(handle)
+        try:
+            with self.busy():
+                try:
+                    return self._execute_goal(handle)
+                except Exception as exc:  # noqa: BLE001 - no goal ends the node
+                    message = self.report('execute_grasp', exc)
+                    result = ExecuteGrasp.Result(success=False, message=message)
+                    result.bag_path = self.bag_path
+                    handle.abort()
+                    return result
+        finally:
+            self._start_next(handle)
 
     def _execute_goal(self, handle):
         from graspq_core.execution.clusters import run_cluster
         from graspq_core.execution.protocol import run_protocol, run_try
         from graspq_core.labels import label
         result = ExecuteGrasp.Result()
+        if handle.is_cancel_requested or self.stopping.is_set():   # while it waited
+            result.success = False
+            if self.stopping.is_set():
+                handle.abort()
+                result.message = 'aborted: the node is shutting down (0 tries done)'
+            else:
+                handle.canceled()
+                result.message = 'cancelled before it ran (0 tries)'
+            return result
         try:
             candidate, variant, rule, world, kin = self._setup(handle.request)
         except GraspqError as exc:
@@ -461,8 +532,11 @@ class GraspExecutor(GuardedNode):
         records = list(done)
         result.tries = [cv.experimental_grasp_to_msg(r) for r in records]
         result.predicted_success = predictions[:len(records)]
+        valid = [r for r in records if r.score != UNKNOWN]
+        short = len(valid) < rule.min_valid
+        # a label needs the valid tries the goal asked for: one success is not a Robust grasp
         result.cluster_label = GraspClass(value=GRASP_CLASSES.index(
-            label([r.score for r in records]) or 'UNLABELED'))
+            ('' if short else label([r.score for r in records])) or 'UNLABELED'))
         result.bag_path = self.bag_path
         if failure is not None:
             handle.abort()
@@ -479,11 +553,25 @@ class GraspExecutor(GuardedNode):
             handle.canceled()
             result.success, result.message = False, f'cancelled after {len(records)} tries'
             return result
+        scores = ', '.join(r.score for r in records)
+        if short:
+            handle.abort()
+            result.success = False
+            reasons = Counter(r.reason for r in records if r.score == UNKNOWN)
+            why = ', '.join(f'{reason} x{n}' for reason, n in reasons.most_common())
+            result.message = (f'fell short: {len(valid)} valid tries of the {rule.min_valid} '
+                              f'asked in {len(records)} tries ({scores}); not valid: {why}')
+            return result
         handle.succeed()
         result.success = True
-        result.message = (f'{len(records)} tries: ' + ', '.join(r.score for r in records)
-                          + f' -> {GRASP_CLASSES[result.cluster_label.value]}')
+        result.message = (f'{len(records)} tries: {scores} -> '
+                          f'{GRASP_CLASSES[result.cluster_label.value]}')
         return result
+
+
+def _goal_key(handle):
+    # a ServerGoalHandle compares by goal id but is not hashable
+    return bytes(handle.goal_id.uuid)
 
 
 def cv_pose(pose_or_matrix):
