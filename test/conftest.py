@@ -189,8 +189,15 @@ class ActionCaller:
             self.executor.spin_once(timeout_sec=0.05)
         return bool(predicate())
 
-    def wait_for_server(self, timeout):
-        return self.until(self.client.server_is_ready, timeout)
+    def wait_for_server(self, timeout, settle=1.0):
+        """Wait for the server, then ``settle`` s more: the server is 'ready' once this client
+        sees its services, which may be before the server has matched this client's response
+        readers, and rmw_fastrtps drops a response whose reader is not matched within 100 ms
+        (a first goal sent at once got no goal response under load)."""
+        if not self.until(self.client.server_is_ready, timeout):
+            return False
+        self.until(lambda: False, settle)
+        return True
 
     def send(self, goal, feedback=None, timeout=30):
         """The goal handle (accepted or not) of a goal, or None when no answer came."""

@@ -91,10 +91,20 @@ class Work:
 
 
 class GuardedNode(Node):
-    """A Node whose callbacks are guarded and whose work is bounded and stoppable."""
+    """A Node whose callbacks are guarded and whose work is bounded and stoppable.
+
+    Parameters are read-only at run time unless named in :attr:`WRITABLE_PARAMETERS`: graspq's
+    own are declared read-only, and this also holds for the ones rclpy declares for every node
+    (``use_sim_time``: switching it on at run time would stop the node's clock until a /clock
+    arrives, and stamp its poses 0). They are set at start (``-p use_sim_time:=true``).
+    """
+
+    #: parameters a peer may change at run time (each node checks their values itself)
+    WRITABLE_PARAMETERS: frozenset = frozenset()
 
     def __init__(self, name, **kwargs):
         super().__init__(name, **kwargs)
+        self.add_on_set_parameters_callback(self._refuse_read_only)
         self.stopping = threading.Event()
         self._busy = 0
         self._idle = threading.Condition()
@@ -104,6 +114,17 @@ class GuardedNode(Node):
         if not 0 < self.request_timeout <= 3600:
             from graspq_core.errors import InputError
             raise InputError('request_timeout must be in (0, 3600] s')
+
+    def _refuse_read_only(self, params):
+        from rcl_interfaces.msg import SetParametersResult
+        # a parameter being declared is not declared yet: only changes of declared ones count
+        fixed = [p.name for p in params
+                 if self.has_parameter(p.name) and p.name not in self.WRITABLE_PARAMETERS]
+        if fixed:
+            return SetParametersResult(successful=False, reason=(
+                f'parameter {fixed[0]} is read-only at run time (set it at start: '
+                f'-p {fixed[0]}:=VALUE)'))
+        return SetParametersResult(successful=True)
 
     # --- stopping -------------------------------------------------------------------------------
     def begin_stop(self):

@@ -211,6 +211,10 @@ class _HandMotion:
 class SimDriver(GuardedNode):
     """The simulated robot behind joint states, joint trajectories and a clock."""
 
+    #: what a test or an operator switches while the driver runs (checked in _on_parameters)
+    WRITABLE_PARAMETERS = frozenset({'orientation_id', 'publish_joint_states',
+                                     'trajectory_fault'})
+
     def __init__(self, **kwargs):
         super().__init__('sim_driver', **kwargs)
         ro = {'read_only': True}

@@ -55,6 +55,9 @@ def predict_rows(predictor, rows):
 
 class SuccessPredictor(GuardedNode):
 
+    #: the model may be swapped at run time (under the file policy, loaded before it is taken)
+    WRITABLE_PARAMETERS = frozenset({'model'})
+
     def __init__(self):
         super().__init__('success_predictor')
         path = declare(self, 'model', '', "model directory in data_dirs ('' = the shipped model);"

@@ -25,3 +25,9 @@
    expect: read-only}
 - {id: param/ranker-timeout-read-only, node: grasp_ranker, set: {stage_timeout: 0.001},
    expect: read-only}
+- {id: param/ranker-use-sim-time-read-only, node: grasp_ranker, set: {use_sim_time: true},
+   expect: use_sim_time is read-only at run time}
+- {id: param/predictor-use-sim-time-read-only, node: success_predictor, set: {use_sim_time: true},
+   expect: use_sim_time is read-only at run time}
+- {id: param/executor-undeclared, node: grasp_executor, set: {no_such_parameter: 1},
+   expect: '.'}
