@@ -20,7 +20,7 @@ import time
 import pytest
 import yaml
 
-from conftest import call, graspq_exe, HAND, OBJECT, wait_for, world_pose
+from conftest import call, graspq_exe, HAND, OBJECT, resting_pose, wait_for, world_pose
 
 CORPUS = Path(__file__).resolve().parent / 'corpus'
 sys.path.insert(0, str(CORPUS))
@@ -136,8 +136,10 @@ def corpus(suite, tmp_path_factory):
     closed = [e for e in ev_all.evaluations if e.closure_status == 0]
     assert len(closed) >= 2, ev_all.message
     pr = PredictGrasps.Request(evaluations=closed[:4])
-    rk = RankGrasps.Request(object_id=OBJECT, hand=HAND, max_grasps=3, max_candidates=8, seed=3,
-                            object_pose=world_pose())
+    # at the object's resting pose on the table: a pose inside the table (z = 0) ranks nothing,
+    # and an empty reference would prove nothing about the answers after a bad input
+    rk = RankGrasps.Request(object_id=OBJECT, hand=HAND, max_grasps=3, max_candidates=16, seed=3,
+                            object_pose=resting_pose(OBJECT))
     good = {'generate_candidates': (GenerateCandidates, gen),
             'evaluate_grasps': (EvaluateGrasps, ev),
             'predict_grasps': (PredictGrasps, pr),
@@ -146,6 +148,7 @@ def corpus(suite, tmp_path_factory):
     for name, (srv, req) in good.items():
         refs[name] = call(node, srv, f'/graspq/{name}', req)
         assert refs[name].success, refs[name].message
+    assert refs['rank_grasps'].grasps, refs['rank_grasps'].message   # a ranking to compare
     from graspq_core.bags import read_tries
     from graspq_nodes.conversions import experimental_grasp_to_msg
     record = read_tries(str(fixtures.SAMPLE_BAG))[0]
@@ -207,6 +210,12 @@ def test_bad_goal(suite, corpus, good_goal, case_id):
     again = execute(suite, good_goal, timeout=120)
     assert again.success and len(again.tries) == 1, (
         again.message + ': ' + ', '.join(f'{t.reason} at {t.last_step.value}' for t in again.tries))
+    # the try of the good goal is a scored execution of its candidate, and it is in the bag
+    (try_,) = again.tries
+    assert try_.score.value in (1, 2) and try_.candidate_id == good_goal.candidate.id, try_.reason
+    assert try_.contacts and try_.last_step.value >= 6   # closed on the object and lifted
+    from graspq_core.bags import read_tries
+    assert try_.try_id in {r.try_id for r in read_tries(again.bag_path)}
 
 
 # --- parameters -----------------------------------------------------------------------------------
@@ -288,9 +297,11 @@ def test_bad_topic_message(suite, corpus, case_id):
 # --- the graspq command ---------------------------------------------------------------------------
 
 @pytest.mark.parametrize('case_id', case_ids('cli'))
-def test_bad_cli_input(corpus_files, case_id, capsys, monkeypatch):
+def test_bad_cli_input(corpus_files, case_id, capsys, monkeypatch, good_cli):
     from graspq_core.cli import main
     c = substitute(case('cli', case_id), corpus_files)
+    reference_of, good_cli_answer = good_cli
+    key, reference = reference_of(c['argv'])
     if 'stdin' in c:
         monkeypatch.setattr(sys, 'stdin', io.TextIOWrapper(open(c['stdin'], 'rb')))
     status = main(c['argv'])
@@ -302,9 +313,69 @@ def test_bad_cli_input(corpus_files, case_id, capsys, monkeypatch):
     assert lines[0].startswith(f'graspq {command}: error: '), lines[0]
     one_clear_line(lines[0])
     assert re.search(c['expect'], lines[0]), lines[0]
-    # and the same command still works on good input
-    good = main(['metrics', '--input', corpus_files['json_good']])
-    assert good == 0 and '"force_closure": true' in capsys.readouterr().out
+    # and the same command, given good input, answers exactly as it did before the bad one
+    assert good_cli_answer(key) == reference, f'graspq {key} answers differently now'
+
+
+def _good_cli(files, out):
+    """The good invocation of each command the cases use: (argv, output path or None)."""
+    sample = str(files['sample_bag'])
+    return {
+        'metrics': (['metrics', '--input', str(files['json_good'])], None),
+        'bag info': (['bag', 'info', sample, '--json'], None),
+        'bag export': (['bag', 'export', sample, '--out', str(out / 'good.csv')],
+                       out / 'good.csv'),
+        'generate': (['generate', '--object', 'box', '--hand', 'barrett', '--max', '3', '--out',
+                      str(out / 'generated')], out / 'generated'),
+        'objects show': (['objects', 'show', 'box', '--json'], None),
+        'hands constants': (['hands', 'constants', 'barrett'], None),
+        'score': (['score', '--model', files['default_model'], '--data',
+                   str(files['good_tries'])], None),
+        'rank': (['rank', '--object', 'box', '--hand', 'barrett', '--candidates', '8', '--top',
+                  '2', '--json'], None),
+        'relabel': (['relabel', sample, '--out', str(out / 'relabelled'), '--json'],
+                    out / 'relabelled'),
+        'run': (['run', '--list', 'graspq_nodes'], None),
+        # a good `graspq up` starts nodes until Ctrl-C (test_faults and the suite run it)
+        'up': (['up', '--help'], None),
+    }
+
+
+def _tree(path):
+    path = Path(path)
+    if path.is_file():
+        return path.read_bytes()
+    return {str(p.relative_to(path)): p.read_bytes() for p in sorted(path.rglob('*'))
+            if p.is_file()}
+
+
+@pytest.fixture
+def good_cli(corpus_files, tmp_path_factory, capsys):
+    """``(key, reference)`` of a case's command and a function that runs its good invocation
+    and returns (exit status, stdout, output files); the reference is taken the first time."""
+    import shutil
+
+    from graspq_core.cli import main
+    out = corpus_files['good_out']
+    goods = _good_cli(corpus_files, out)
+
+    def answer(key):
+        argv, output = goods[key]
+        if output is not None and output.exists():
+            shutil.rmtree(output) if output.is_dir() else output.unlink()
+        capsys.readouterr()
+        status = main(argv)
+        # everything but the wall time a command reports
+        printed = re.sub(r'\b\d+(\.\d+)? s\b', '<seconds> s', capsys.readouterr().out)
+        return status, printed, _tree(output) if output is not None else None
+
+    def reference(argv):
+        key = ' '.join(argv[:2]) if ' '.join(argv[:2]) in goods else argv[0]
+        if key not in corpus_files['references']:
+            corpus_files['references'][key] = answer(key)
+            assert corpus_files['references'][key][0] == 0, (key, corpus_files['references'][key])
+        return key, corpus_files['references'][key]
+    return reference, answer
 
 
 @pytest.fixture(scope='module')
@@ -314,6 +385,12 @@ def corpus_files(tmp_path_factory):
     files = fixtures.build(root / 'in', root / 'out')
     from graspq_core.learning.persistence import default_model_path
     files['default_model'] = str(default_model_path())
+    from graspq_core.cli import main
+    files['good_tries'] = root / 'good_tries.csv'
+    assert main(['bag', 'export', str(fixtures.SAMPLE_BAG), '--out', str(files['good_tries'])]) == 0
+    files['good_out'] = root / 'good'
+    files['good_out'].mkdir()
+    files['references'] = {}
     return files
 
 

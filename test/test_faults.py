@@ -200,7 +200,9 @@ def test_a_stalled_stage_is_a_timeout_error(other):
         elapsed = time.monotonic() - start
     finally:
         os.kill(pid, signal.SIGCONT)
-    assert not answer.success and 'evaluate_grasps did not answer in 8 s' in answer.message
+    # alive but silent: a timeout that says the stage is still there (not that it went away)
+    assert not answer.success and 'evaluate_grasps did not answer in 8 s (it is on the graph: ' \
+        'stalled or busy)' in answer.message, answer.message
     assert elapsed < 20
     assert _rank(other['node']).success
 
@@ -217,11 +219,15 @@ def test_a_stage_that_dies_mid_request_is_an_error_and_is_restarted(other):
     killed = time.monotonic()
     assert wait_for(future.done, 30), 'the ranker never answered'
     answer = future.result()
-    # a call in flight to the killed evaluator ends at its stage_timeout (8 s): DDS does not
-    # report a killed server at once, and the restarted one never sees that call; chunks
-    # in flight and a loaded machine add to it (19-23 s measured at load 4-6)
-    assert time.monotonic() - killed < 30
-    assert not answer.success and 'evaluate_grasps' in answer.message, answer.message
+    # DDS lists the killed server until its lease ends (about 20 s); the ranker sees the
+    # restarted evaluator's new reply writer beside it and ends the call then, not at its
+    # stage_timeout (8 s), saying the stage died, and drops the chunks queued behind it (2.5 s
+    # measured; 18-23 s when the queued chunks were still sent one after another)
+    answered = time.monotonic() - killed
+    print(f'the ranker answered {answered:.1f} s after the SIGKILL: {answer.message}')
+    assert not answer.success and 'evaluate_grasps was restarted while working on the ' \
+        'request' in answer.message, answer.message
+    assert answered < 15
     assert wait_for(lambda: 'metric_evaluator exited with -9; restarting it (1 of 2)'
                     in other['proc'].output(), 10), other['proc'].output()
     assert wait_for(lambda: _pid(other['proc'].output(), 'metric_evaluator') != pid, 10)

@@ -410,9 +410,18 @@ def test_goals_sent_at_once_queue_and_none_loses_tries_to_another(suite):
     assert len(ids) == sum(len(r.result().result.tries) for r in results[:3])
 
 
-def test_replay_into_the_evaluator_matches_recorded_metrics(suite, tmp_path):
+def _executed(suite):
+    """(bag, tries) of a goal this suite ran: test_execute_feedback_tries_and_bag's, or one run
+    now, so the tests that read them run (and can fail) in any order."""
     if 'bag' not in suite:
-        pytest.skip('needs the bag of test_execute_feedback_tries_and_bag')
+        result = _execute(suite, _top_down_goal(3, 3))
+        assert result.success and result.tries, result.message
+        suite['bag'], suite['tries'] = result.bag_path, result.tries
+    return suite['bag'], suite['tries']
+
+
+def test_replay_into_the_evaluator_matches_recorded_metrics(suite, tmp_path):
+    _executed(suite)
     node = suite['node']
     evaluated = []
     sub = node.create_subscription(ExperimentalGrasp, '/graspq/experiments/evaluated',
@@ -453,8 +462,7 @@ def _tree_hash(path):
 
 
 def test_relabel_offline_leaves_the_input_bag_alone(suite, tmp_path):
-    if 'bag' not in suite:
-        pytest.skip('needs the bag of test_execute_feedback_tries_and_bag')
+    _executed(suite)
     import json
 
     from graspq_core.bags import read_tries

@@ -77,3 +77,17 @@ def test_a_figure_is_saved_in_the_format_of_its_extension(tmp_path):
     save_figure(fig, tmp_path / 'a.svg')
     assert (tmp_path / 'a.png').read_bytes()[:4] == b'\x89PNG'
     assert b'<svg' in (tmp_path / 'a.svg').read_bytes()[:400]
+
+
+def test_an_input_that_is_not_a_regular_file_is_refused_before_it_is_opened(tmp_path):
+    from graspq_core.files import check_input_file
+    os.mkfifo(tmp_path / 'a.obj')   # opening it to read would wait for a writer
+    with pytest.raises(InputError, match='a.obj is a FIFO, not a regular mesh'):
+        check_input_file(tmp_path / 'a.obj', 'mesh')
+    with pytest.raises(InputError, match='is a folder, not a regular file'):
+        check_input_file(tmp_path)
+    with pytest.raises(InputError, match='no such bag file'):
+        check_input_file(tmp_path / 'missing.mcap', 'bag file')
+    (tmp_path / 'real.obj').write_text('v 0 0 0\n')
+    os.symlink(tmp_path / 'real.obj', tmp_path / 'link.obj')
+    check_input_file(tmp_path / 'link.obj', 'mesh')   # a link to a regular file is read

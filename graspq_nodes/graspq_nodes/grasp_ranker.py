@@ -14,9 +14,15 @@ tf frame of the object (``object_frame``) when ranked at the tracked pose, so RV
 draw them on the object wherever tf puts it; in the request's frame when it gave a pose.
 
 A stage that does not answer within ``stage_timeout``, disappears from the graph while it works on
-a request (its node stopped or was restarted) or answers an error gives the caller
-``success = false`` naming the stage; the wait also ends when the caller goes away, the request's
-own deadline passes or the node stops.
+a request, is restarted while it works on one, or answers an error gives the caller
+``success = false`` naming the stage and which of these it was; the wait also ends when the
+caller goes away, the request's own deadline passes or the node stops. The ranker tells them
+apart by the stage's reply writers on the DDS graph, looked at every PRESENCE_POLL s: a new
+writer of the same node while the one asked is still listed is a restarted stage (its node died:
+``graspq up`` restarts it within seconds, long before DDS drops the dead one at the end of its
+20 s lease); the one asked gone is a stage that left (stopped, or dead or stalled for the whole
+lease: DDS cannot tell a stopped process from a dead one); the one asked still there at the
+timeout is alive but not answering (stalled or busy).
 """
 
 import math
@@ -191,6 +197,9 @@ class GraspRanker(GuardedNode):
         except Cancelled:
             abandoned = True
             raise
+        except StageError as exc:
+            self.get_logger().warning(str(exc))
+            raise
         finally:
             with self._pool_lock:
                 entry['calls'] -= 1
@@ -261,6 +270,7 @@ class GraspRanker(GuardedNode):
             if wait > 0:
                 time.sleep(wait)
             entry['settled'] = True
+        asked_servers = self._reply_writers(srv)
         done = threading.Event()
         future = client.call_async(request)
         future.add_done_callback(lambda _: done.set())
@@ -269,10 +279,9 @@ class GraspRanker(GuardedNode):
                 work.check()
                 if time.monotonic() > end:
                     raise StageError(f'{srv} did not answer in '
-                                     f'{min(self._timeout, work.timeout):g} s')
-                if not client.service_is_ready():
-                    raise StageError(f'{srv} went away while working on the request '
-                                     '(its node stopped or restarted)')
+                                     f'{min(self._timeout, work.timeout):g} s (it is on the '
+                                     'graph: stalled or busy)')
+                self._check_server(srv, client, asked_servers)
         except (StageError, Cancelled):
             client.remove_pending_request(future)
             raise
@@ -282,6 +291,24 @@ class GraspRanker(GuardedNode):
         if not response.success:
             raise StageError(f'{srv}: {response.message}')
         return response
+
+    def _reply_writers(self, srv):
+        """{endpoint gid: node} of the service's reply writers on the DDS graph."""
+        infos = self.get_publishers_info_by_topic(f'rr{srv}Reply', no_mangle=True)
+        return {bytes(i.endpoint_gid): f'{i.node_namespace.rstrip("/")}/{i.node_name}'
+                for i in infos}
+
+    def _check_server(self, srv, client, asked):
+        """Raise StageError when the server a call went to left the graph or was replaced."""
+        now = self._reply_writers(srv) if asked else {}
+        if not client.service_is_ready() or (asked and not asked.keys() & now.keys()):
+            raise StageError(f'{srv} left the graph while working on the request (its node '
+                             'stopped, or died or stalled for the DDS lease)')
+        restarted = {node for gid, node in now.items() if gid not in asked} & set(asked.values())
+        if restarted:
+            raise StageError(f'{srv} was restarted while working on the request ('
+                             f'{sorted(restarted)[0]} died and a new one serves it; this '
+                             'request was lost with the old one)')
 
     def _reachable_first(self, request, candidates, object_pose, work, dropped, to_candidate):
         """The candidates the arm reaches at the object pose (checked before closing, so the
@@ -345,6 +372,7 @@ class GraspRanker(GuardedNode):
 
         def evaluate(chunk):
             try:
+                in_flight.check()   # a chunk queued behind a failed one is not sent at all
                 return self._call('evaluate', EvaluateGrasps.Request(
                     object_id=request.object_id, candidates=chunk, object_pose=pose_msg),
                     in_flight).evaluations
@@ -360,6 +388,8 @@ class GraspRanker(GuardedNode):
             evaluations = [e for call in calls for e in call.result()]
         except BaseException:
             stop.set()
+            # the queued chunks are dropped, not sent to a stage that is gone or failed
+            pool.shutdown(wait=True, cancel_futures=True)
             raise
         finally:
             pool.shutdown(wait=True)

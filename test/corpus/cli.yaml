@@ -94,3 +94,10 @@
    expect: 'a_fifo is a FIFO, not a regular file'}
 - {id: cli/bag-export-out-symlink, argv: [bag, export, '${sample_bag}', --out, '${a_link}'],
    expect: 'a_link\.csv is a symbolic link, not a regular file'}
+- {id: cli/metrics-input-fifo, argv: [metrics, --input, '${a_fifo}'],
+   expect: 'a_fifo is a FIFO, not a regular JSON file'}
+- {id: cli/bag-info-fifo, argv: [bag, info, '${a_fifo}'], expect: 'is a FIFO, not a regular bag file'}
+- {id: cli/bag-export-lists-a-fifo, argv: [bag, export, '${bag_lists_a_fifo}', --out,
+   '${outside}/f.csv'], expect: 'box_barrett_18\.mcap is a FIFO, not a regular bag file'}
+- {id: cli/objects-fifo-mesh, argv: [objects, show, '${fifo_mesh}', --mass, '0.2'],
+   expect: 'fifo_mesh\.obj is a FIFO, not a regular mesh'}

@@ -167,6 +167,12 @@ def build(inside, outside):
     os.symlink(b / 'a_file.csv', b / 'a_link.csv')
     f['a_link'] = b / 'a_link.csv'
     f['sample_bag'] = SAMPLE_BAG
+    os.mkfifo(b / 'fifo_mesh.obj')
+    f['fifo_mesh'] = b / 'fifo_mesh.obj'
+    (b / 'lists_a_fifo').mkdir()
+    shutil.copy(SAMPLE_BAG / 'metadata.yaml', b / 'lists_a_fifo')
+    os.mkfifo(b / 'lists_a_fifo' / name)   # the bag's one file is a FIFO: reading it would hang
+    f['bag_lists_a_fifo'] = b / 'lists_a_fifo'
     (b / 'garbage.mcap').write_bytes(_garbage(5000, 3))
     f['bag_garbage_mcap'] = b / 'garbage.mcap'
     (b / 'truncated').mkdir()

@@ -3,3 +3,4 @@
 - {id: replayer/no-metadata, bag: '${bag_no_metadata}', expect: no metadata.yaml}
 - {id: replayer/garbage-mcap, bag: '${bag_garbage_mcap}', expect: not a readable bag}
 - {id: replayer/file-listed-twice, bag: '${bag_listed_twice}', expect: lists .* twice}
+- {id: replayer/bag-file-is-a-fifo, bag: '${bag_lists_a_fifo}', expect: is a FIFO, not a regular bag file}

@@ -107,3 +107,26 @@ def save_figure(figure, path, **savefig_kwargs):
     extension = os.path.splitext(os.fspath(path))[1].lstrip('.').lower()
     with atomic_write(path, 'wb') as handle:
         figure.savefig(handle, format=extension or 'png', **savefig_kwargs)
+
+
+def check_input_file(path, what='file'):
+    """Raise :class:`InputError` unless ``path`` is a regular file (symbolic links followed).
+
+    Reading a FIFO blocks until someone writes to it and a device may never end: an input that
+    is not a regular file is refused before it is opened.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    what : str
+        what the file is, for the message (``'mesh'``, ``'bag file'``)
+    """
+    try:
+        mode = os.stat(path).st_mode
+    except FileNotFoundError:
+        raise InputError(f'cannot read {os.fspath(path)}: no such {what}') from None
+    except OSError as exc:
+        raise InputError(f'{os.fspath(path)}: cannot read {what} ({exc.strerror})') from None
+    if not stat.S_ISREG(mode):
+        kind = next((name for test, name in _KINDS if test(mode)), 'not a regular file')
+        raise InputError(f'{os.fspath(path)} is {kind}, not a regular {what}')

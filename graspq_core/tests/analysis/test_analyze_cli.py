@@ -109,19 +109,6 @@ def test_sensitivity_report_from_a_stand_in_run(tmp_path):
     json.dumps(summary, allow_nan=False)
 
 
-def _closure_available():
-    try:
-        from graspq_core.candidates import generate_candidates  # noqa: F401
-        from graspq_core.closure import close_candidate  # noqa: F401
-        from graspq_core.metrics import evaluate_grasp  # noqa: F401
-        from graspq_core.objects import load_object
-        load_object('bottle')
-    except Exception:  # noqa: BLE001 - any missing piece of the pipeline (error path tested above)
-        return False
-    return True
-
-
-@pytest.mark.skipif(not _closure_available(), reason='closure pipeline not available')
 def test_sensitivity_command_with_pybullet(tmp_path, capsys):
     out = tmp_path / 'sens'
     rc = main(['analyze', 'sensitivity', '--object', 'bottle', '--hand', 'barrett', '--out',

@@ -82,21 +82,37 @@ def test_fingertip_grasp_on_the_edge_of_a_heavy_toaster_fails(scenes):
     assert record.contacts
 
 
-def test_heavy_variant_of_a_marginal_grasp_fails_at_least_as_often(scenes):
-    # palm 3 cm above the bottle's cap: only the fingertips hold the cap
-    fails = {}
-    for variant in ('light', 'heavy'):
-        scene = scenes('bottle', variant)
-        orientation = upright_orientation(scene.obj)
-        cand = top_down_candidate(scene.world, orientation, standoff=0.03)
-        # the lifted pose is at the edge of the arm's reach: noise makes some tries Not valid
-        records = [_try(scene, cand, orientation, [5, i], i, record_stream=False).record
-                   for i in range(6)]
-        records = [r for r in records if r.score in ('SUCCESS', 'FAIL')][:3]
-        assert len(records) == 3
-        assert all(r.object_mass == scene.obj.mass for r in records)
-        fails[variant] = sum(r.score == 'FAIL' for r in records)
-    assert fails['heavy'] >= fails['light']
+def test_a_fingertip_grasp_that_holds_the_bottle_slips_when_the_bottle_weighs_2_kg(scenes):
+    # palm 3 cm above the bottle's cap: only the three fingertips hold the cap. mu N >= m g: the
+    # BH8-282 is rated about 2 kg (20 N) at each fingertip, so with mu 0.4 the tips can carry
+    # about 0.4 x 3 x 15-20 N = 18-24 N: the 0.18 kg light bottle (1.8 N) is held, at 2 kg
+    # (19.6 N) it slips (measured: 0.18 kg 3 of 3 held, 2, 5, 10 and 30 kg 3 of 3 slipped)
+    from graspq_core.execution.arm import ArmKinematics
+    from graspq_core.objects import load_object
+    from graspq_core.simulation.world import World
+    light = scenes('bottle', 'light')
+    heavy_obj = load_object('bottle', mass=2.0)
+    heavy_world = World.create(heavy_obj, 'barrett')
+    heavy_kin = ArmKinematics(heavy_world.urdf_path, heavy_world.cfg.arm)
+    scores = {}
+    try:
+        for name, (world, kin, obj) in {'light': (light.world, light.kin, light.obj),
+                                        '2 kg': (heavy_world, heavy_kin, heavy_obj)}.items():
+            orientation = upright_orientation(obj)
+            cand = top_down_candidate(world, orientation, standoff=0.03)
+            # the lifted pose is at the edge of the arm's reach: noise makes some tries Not valid
+            records = [run_try(world, kin, cand, orientation, np.random.default_rng([5, i]), i,
+                               record_stream=False).record for i in range(6)]
+            records = [r for r in records if r.score in ('SUCCESS', 'FAIL')][:3]
+            assert len(records) == 3
+            assert all(r.object_mass == pytest.approx(obj.mass) for r in records)
+            scores[name] = [(r.score, r.reason) for r in records]
+    finally:
+        heavy_world.close()
+        heavy_kin.close()
+    assert scores['light'] == [('SUCCESS', 'ok')] * 3, scores
+    assert all(score == 'FAIL' and reason in ('slipped_on_lift', 'dropped_on_hold')
+               for score, reason in scores['2 kg']), scores
 
 
 def test_unreachable_object_is_not_valid_with_ik_failed(scenes):

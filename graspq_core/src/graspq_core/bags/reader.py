@@ -10,6 +10,7 @@ from typing import Any
 from graspq_core.bags.convert import EXPERIMENTAL_GRASP, from_message
 from graspq_core.bags.metadata import read_metadata
 from graspq_core.errors import InputError
+from graspq_core.files import check_input_file
 
 EXPERIMENTS_TOPIC = '/graspq/experiments'
 
@@ -22,7 +23,11 @@ def _reader(bag_path):
     if not path.exists():
         raise InputError(f'{bag_path}: no such bag')
     if path.is_dir():
-        read_metadata(path)  # one-line errors for a folder that is no bag (or a broken one)
+        md = read_metadata(path)  # one-line errors for a folder that is no bag (or a broken one)
+        for name in md.get('relative_file_paths', []):
+            check_input_file(path / name, 'bag file')
+    else:
+        check_input_file(path, 'bag file')
     reader = AnyReader([path])
     try:
         reader.open()

@@ -5,6 +5,7 @@ import json
 import sys
 
 from graspq_core.errors import InputError
+from graspq_core.files import check_input_file
 from graspq_core.cli.ranges import COUNT, PERCENTILE, integer, real
 
 
@@ -20,6 +21,7 @@ def _read_json(path):
             raw = (stream.read(MAX_INPUT_BYTES + 1) if stream is not None
                    else sys.stdin.read(MAX_INPUT_BYTES + 1).encode('utf-8', 'surrogatepass'))
         else:
+            check_input_file(path, 'JSON file')
             with open(path, 'rb') as f:
                 raw = f.read(MAX_INPUT_BYTES + 1)
     except OSError as exc:

@@ -15,6 +15,7 @@ import yaml
 
 from graspq_core.constants import FRICTION
 from graspq_core.errors import InputError
+from graspq_core.files import check_input_file
 
 MOVABLE_TYPES = ('revolute', 'prismatic', 'continuous')
 #: Largest hand.yaml or URDF read (bytes); the built-in ones are a few kB.
@@ -56,6 +57,7 @@ def parse_urdf(path):
     root_link : str
     joints : list of UrdfJoint, in file order (the order pybullet gives them indices)
     """
+    check_input_file(path, 'URDF')
     try:
         if Path(path).stat().st_size > MAX_FILE_BYTES:
             raise InputError(f'URDF {Path(path).name} is larger than {MAX_FILE_BYTES} bytes')

@@ -13,6 +13,7 @@ import numpy as np
 import trimesh
 
 from graspq_core.errors import InputError
+from graspq_core.files import check_input_file
 
 SUFFIXES = ('.obj', '.stl', '.ply')
 #: Largest mesh file read, bytes.
@@ -69,8 +70,9 @@ def read_mesh(path, scale=1.0):
     path = Path(path)
     if path.suffix.lower() not in SUFFIXES:
         raise InputError(f'{path}: unsupported mesh format {path.suffix!r} (use OBJ, STL or PLY)')
-    if not path.is_file():
+    if not path.exists():
         raise InputError(f'{path}: no such mesh file')
+    check_input_file(path, 'mesh')
     if not np.isfinite(scale) or scale <= 0:
         raise InputError(f'mesh scale must be a positive number, got {scale}')
     _check_format(path)
