@@ -130,6 +130,7 @@ def corpus(suite, tmp_path_factory):
     gen_ref = call(node, GenerateCandidates, '/graspq/generate_candidates', gen)
     assert gen_ref.success, gen_ref.message
     candidates = list(gen_ref.candidates.candidates)
+    files['first_id'] = candidates[0].id
     ev = EvaluateGrasps.Request(object_id=OBJECT, candidates=candidates[:4])
     ev_all = call(node, EvaluateGrasps, '/graspq/evaluate_grasps',
                   EvaluateGrasps.Request(object_id=OBJECT, candidates=candidates))
@@ -291,7 +292,36 @@ def test_bad_topic_message(suite, corpus, case_id):
     finally:
         node.destroy_publisher(pub)
     assert 'exited with' not in suite['proc'].output()
+    if c['base'] == 'pose':
+        check_pose_kept(suite)
     check_good(suite, corpus)
+
+
+def check_pose_kept(suite):
+    """After a bad pose the tracker still tracks the true pose, and the ranker plans at it."""
+    from geometry_msgs.msg import PoseStamped
+    node = suite['node']
+    truths, tracked = [], []
+    subs = [node.create_subscription(PoseStamped, '/graspq/sim/object_pose_true', truths.append,
+                                     10),
+            node.create_subscription(PoseStamped, '/graspq/object_pose', tracked.append, 10)]
+    try:
+        assert wait_for(lambda: len(truths) >= 2 and len(tracked) >= 3, 20), \
+            (len(truths), len(tracked))
+    finally:
+        for sub in subs:
+            node.destroy_subscription(sub)
+    truth = truths[-1].pose.position
+    for msg in tracked:
+        p = msg.pose.position
+        assert msg.header.frame_id == 'world'
+        # the tracker's noise is millimetres: a pose 5 cm off is not of this object
+        assert math.dist((p.x, p.y, p.z), (truth.x, truth.y, truth.z)) < 0.05, (p, truth)
+    from conftest import rank
+    answer = rank(node, max_grasps=1, max_candidates=16)   # at the tracked pose
+    assert answer.success and answer.grasps, answer.message
+    z = answer.grasps[0].hand_pose.pose.position.z
+    assert math.isfinite(z) and z > truth.z - 0.05, (z, truth)
 
 
 # --- the graspq command ---------------------------------------------------------------------------

@@ -102,6 +102,12 @@ class MetricEvaluator(GuardedNode):
         hands = {}
         candidates = [self._parse(object_key, obj, msg, f'candidates[{i}]', hands)
                       for i, msg in enumerate(request.candidates)]
+        first = {}
+        for i, c in enumerate(candidates):
+            # evaluations, predictions and rankings name a candidate by its id
+            if first.setdefault(c.id, i) != i:
+                raise InputError(f'candidates[{i}] has the id {check.brief(c.id)} of '
+                                 f'candidates[{first[c.id]}]: ids name one candidate each')
         pose = (self.workspace.object_pose(request.object_pose)
                 if request.object_pose.header.frame_id else None)
         results = self._closures(object_key, candidates, request.friction or self._friction,

@@ -85,9 +85,13 @@ class Workspace:
         return pose
 
 
-def _brief(text):
+def brief(text):
+    """``repr(text)``, cut to 40 characters: names from a peer in a one-line error."""
     text = repr(text)
     return text if len(text) <= 40 else text[:37] + '...'
+
+
+_brief = brief
 
 
 def _vec(v):
@@ -131,8 +135,10 @@ def joint_state(msg, what, limit=MAX_ANGLE):
         raise InputError(f'{what}: names and positions differ in length')
     if len(msg.name) > MAX_JOINTS:
         raise InputError(f'{what}: more than {MAX_JOINTS} joints')
-    for n in msg.name:
+    for i, n in enumerate(msg.name):
         check_name(n, f'{what} joint name')
+        if n in msg.name[:i]:   # which of the two positions would the hand take?
+            raise InputError(f'{what}: names joint {_brief(n)} twice')
     values = np.array(msg.position, float)
     if not (np.isfinite(values).all() and (np.abs(values) <= limit).all()):
         raise InputError(f'{what}: joint values must be finite and within {limit:g}')

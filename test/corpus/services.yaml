@@ -198,3 +198,8 @@
    expect: the cap is 2000}
 - {id: predict/too-many-contacts, service: predict_grasps, repeat: {evaluations.0.contacts: 10001},
    expect: more than 10000 contacts}
+- {id: evaluate/same-id-twice, service: evaluate_grasps, set: {candidates.2.id: '${first_id}'},
+   expect: "candidates\\[2\\] has the id .* of candidates\\[0\\]: ids name one candidate each"}
+- {id: evaluate/preshape-joint-twice, service: evaluate_grasps,
+   set: {candidates.0.preshape.name.0: f1_med_joint, candidates.0.preshape.name.1: f1_med_joint},
+   expect: names joint 'f1_med_joint' twice}

@@ -161,3 +161,25 @@ def test_custom_data_says_which_backend_executed_the_tries(tmp_path):
     info = yaml.safe_load((tmp_path / 'b' / 'metadata.yaml').read_text())
     custom = info['rosbag2_bagfile_information']['custom_data']
     assert custom == {'graspq_backend': 'ros', 'graspq_tries': '1'}
+
+
+def test_a_failed_write_keeps_the_recorded_tries_and_leaves_no_incoming_folder(tmp_path,
+                                                                              monkeypatch):
+    import errno
+
+    from rosbags.rosbag2.storage_mcap import McapWriter
+    path = tmp_path / 'bag'
+    writer = BagWriter(path, tries_per_file=10).open()
+    first = sample_try(0)
+    writer.write_try(first)
+
+    def full_disk(*args, **kwargs):
+        raise OSError(errno.ENOSPC, 'No space left on device')
+    monkeypatch.setattr(McapWriter, 'write', full_disk)
+    with pytest.raises(OSError) as caught:
+        writer.write_try(sample_try(1))
+    assert caught.value.filename == str(path) and caught.value.errno == errno.ENOSPC
+    assert not (path / '.incoming').exists()
+    monkeypatch.undo()
+    writer.close()
+    assert [r.try_id for r in read_tries(path)] == [first.try_id]

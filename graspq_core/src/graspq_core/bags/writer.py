@@ -6,6 +6,7 @@ killed at any moment therefore leaves a bag whose ``metadata.yaml`` lists only c
 holding every try whose :meth:`BagWriter.write_try` returned. See docs/bags.md.
 """
 
+import contextlib
 import os
 import re
 import shutil
@@ -188,14 +189,26 @@ class BagWriter:
         # rosbags' MCAP storage writer, the one Writer(..., storage_plugin=MCAP) drives; used
         # directly because a graspq bag lists many files in one metadata.yaml that we compose
         # (and Writer's ruamel dumps cost ~0.15 s per file)
-        from rosbags.rosbag2.enums import CompressionMode
-        from rosbags.rosbag2.storage_mcap import McapWriter
-
         name = f'{self.path.name}_{self._seq}'
         self._seq += 1
         tmp_dir = self.path / _INCOMING / name
         shutil.rmtree(tmp_dir, ignore_errors=True)
-        tmp_dir.mkdir(parents=True)
+        try:
+            tmp_dir.mkdir(parents=True)
+            return self._write_file_in(tmp_dir, name, messages)
+        except OSError as exc:
+            # a full disk or a read-only folder: nothing half-written stays, the bag keeps the
+            # tries it had, and the error names the bag
+            raise OSError(exc.errno, exc.strerror, str(self.path)) from exc
+        finally:
+            shutil.rmtree(tmp_dir, ignore_errors=True)
+            with contextlib.suppress(OSError):
+                (self.path / _INCOMING).rmdir()   # only when empty
+
+    def _write_file_in(self, tmp_dir, name, messages):
+        from rosbags.rosbag2.enums import CompressionMode
+        from rosbags.rosbag2.storage_mcap import McapWriter
+
         static = [(messages[0][0] if messages else 0, k, d) for _, k, d in self._static]
         storage = McapWriter(tmp_dir, CompressionMode.NONE)
         added = set()
@@ -216,7 +229,6 @@ class BagWriter:
         document = meta.compose([entry], self._topics, counts)
         storage.close(meta.VERSION, meta.dump_yaml(document['rosbag2_bagfile_information']))
         os.replace(tmp_dir / f'{name}.mcap', self.path / entry['path'])
-        shutil.rmtree(tmp_dir, ignore_errors=True)
         return entry, counts
 
     def _merge(self):
