@@ -440,6 +440,19 @@ def test_bad_bag_for_the_replayer(corpus_files, case_id, ros_env, tmp_path):
     one_clear_line(lines[0])
     assert re.search(c['expect'], lines[0]), lines[0]
     assert os.path.isdir(os.path.dirname(c['bag']))
+    # and the replayer plays a good bag through: every recorded try, on a topic of its own (so
+    # that no suite on this domain receives them)
+    from graspq_core.bags import bag_info
+    sample = corpus_files['sample_bag']
+    n = bag_info(str(sample))['topics']['/graspq/experiments']['count']
+    good = subprocess.run([graspq_exe(), 'run', 'graspq_nodes', 'bag_replayer', '--ros-args',
+                           '-p', f'bag:={sample}', '-p', 'rate:=100.0', '-p', 'start_delay:=0.0',
+                           '-p', "topics:=['/graspq/experiments']",
+                           '-p', 'wait_for_subscribers:=0.0',
+                           '-r', '/graspq/experiments:=/corpus_replay/experiments'],
+                          capture_output=True, text=True, timeout=60, env=ros_env)
+    assert good.returncode == 0, good.stderr
+    assert f'played {n} messages from {sample}' in good.stdout + good.stderr, good.stderr
 
 
 def counts():

@@ -445,8 +445,9 @@ def test_replay_into_the_evaluator_matches_recorded_metrics(suite, tmp_path):
             # the replayed joints come from forward kinematics of the recorded hand pose. QD2 is
             # sigma_min / sigma_max of G_J, built from them: a perturbation eps of its entries moves
             # it by about eps absolutely, which is a large relative change when QD2 is small
-            # (seen: 1.3e-4 relative on a loaded machine); bound it absolutely
-            rel, tol = (1e-4, 1e-5) if name == 'qd2' else (1e-6, 1e-9)
+            # (seen: 1.3e-4 relative on a loaded machine; 5.1e-5 absolute, QD2 0.065, on a try of
+            # a shuffled run); bound it absolutely, at 1e-4
+            rel, tol = (1e-4, 1e-4) if name == 'qd2' else (1e-6, 1e-9)
             assert (math.isnan(a) and math.isnan(b)) or math.isclose(a, b, rel_tol=rel,
                                                                      abs_tol=tol), (name, a, b)
         assert t.metrics.force_closure == e.metrics.force_closure

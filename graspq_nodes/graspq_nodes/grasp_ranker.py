@@ -51,6 +51,9 @@ from graspq_nodes.spin import declare, run
 
 #: Seconds between two looks at a stage's presence while waiting for its answer.
 PRESENCE_POLL = 0.2
+#: Seconds to look for a restarted stage after the one asked left the graph, before the request
+#: fails saying it left (graspq up restarts a dead stage at once; it is on the graph in 2-3 s).
+RESTART_GRACE = 3.0
 #: Seconds to wait for a stage that is not on the graph (yet) before the request fails.
 SERVICE_WAIT = 5.0
 #: Seconds a new stage client waits after it first sees the service, before its first call.
@@ -299,11 +302,21 @@ class GraspRanker(GuardedNode):
                 for i in infos}
 
     def _check_server(self, srv, client, asked):
-        """Raise StageError when the server a call went to left the graph or was replaced."""
+        """Raise StageError when the server a call went to was replaced or left the graph."""
         now = self._reply_writers(srv) if asked else {}
+        self._raise_if_restarted(srv, asked, now)
         if not client.service_is_ready() or (asked and not asked.keys() & now.keys()):
+            # DDS may drop a dead server (at its lease's end, or sooner when a new process on
+            # the host cleans up after it) just before its restarted node appears: look again
+            end = time.monotonic() + RESTART_GRACE
+            while asked and time.monotonic() < end:
+                time.sleep(PRESENCE_POLL)
+                self._raise_if_restarted(srv, asked, self._reply_writers(srv))
             raise StageError(f'{srv} left the graph while working on the request (its node '
                              'stopped, or died or stalled for the DDS lease)')
+
+    @staticmethod
+    def _raise_if_restarted(srv, asked, now):
         restarted = {node for gid, node in now.items() if gid not in asked} & set(asked.values())
         if restarted:
             raise StageError(f'{srv} was restarted while working on the request ('

@@ -23,7 +23,7 @@ def _garbage(n, seed):
 
 
 def _hand(folder, yaml_text=None, urdf_bytes=None, yaml_bytes=None):
-    folder.mkdir(parents=True)
+    folder.mkdir(parents=True, exist_ok=True)
     if yaml_bytes is not None:
         (folder / 'hand.yaml').write_bytes(yaml_bytes)
     else:
@@ -65,6 +65,8 @@ def _grasp(**changes):
 
 
 def build(inside, outside):
+    """The fixtures; ``inside`` may hold those of an earlier build (it is the suite's data
+    folder, kept across modules), ``outside`` must be new."""
     inside, outside = Path(inside), Path(outside)
     inside.mkdir(parents=True, exist_ok=True)
     outside.mkdir(parents=True, exist_ok=True)
@@ -86,12 +88,12 @@ def build(inside, outside):
     (inside / 'mesh_tiny.stl').write_bytes(_garbage(100, 2))
     f['mesh_tiny_stl'] = inside / 'mesh_tiny.stl'
     # --- models in a data folder
-    (inside / 'model_empty').mkdir()
+    (inside / 'model_empty').mkdir(exist_ok=True)
     f['model_empty'] = inside / 'model_empty'
-    (inside / 'model_bad_card').mkdir()
+    (inside / 'model_bad_card').mkdir(exist_ok=True)
     (inside / 'model_bad_card' / 'card.json').write_text('{"format": "something else"}')
     f['model_bad_card'] = inside / 'model_bad_card'
-    (inside / 'model_card_not_json').mkdir()
+    (inside / 'model_card_not_json').mkdir(exist_ok=True)
     (inside / 'model_card_not_json' / 'card.json').write_bytes(b'\xff{')
     f['model_card_not_json'] = inside / 'model_card_not_json'
     # --- the same kinds of things outside every data folder: refused whether they exist or not
@@ -102,7 +104,10 @@ def build(inside, outside):
     (outside / 'mesh.obj').write_text('v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n')
     f['outside_mesh'] = outside / 'mesh.obj'
     f['missing'] = outside / 'no_such_thing'
-    os.symlink(outside / 'hand', inside / 'link_to_outside_hand')
+    link = inside / 'link_to_outside_hand'
+    if os.path.lexists(link):   # a second build (the tests in shuffled order) links anew
+        link.unlink()
+    os.symlink(outside / 'hand', link)
     f['link_outside'] = inside / 'link_to_outside_hand'
     # --- JSON inputs of graspq metrics
     j = outside / 'json'
