@@ -75,7 +75,7 @@ class Workspace:
         """geometry_msgs/PoseStamped -> types.Pose in the fixed frame inside the workspace."""
         frame = msg.header.frame_id
         if frame != self.fixed_frame:
-            raise InputError(f'{what}: unknown frame {_brief(frame)} (poses are given in '
+            raise InputError(f'{what}: unknown frame {brief(frame)} (poses are given in '
                              f'{self.fixed_frame!r})')
         pose = _pose(msg, what)
         p = pose.position
@@ -89,9 +89,6 @@ def brief(text):
     """``repr(text)``, cut to 40 characters: names from a peer in a one-line error."""
     text = repr(text)
     return text if len(text) <= 40 else text[:37] + '...'
-
-
-_brief = brief
 
 
 def _vec(v):
@@ -138,7 +135,7 @@ def joint_state(msg, what, limit=MAX_ANGLE):
     for i, n in enumerate(msg.name):
         check_name(n, f'{what} joint name')
         if n in msg.name[:i]:   # which of the two positions would the hand take?
-            raise InputError(f'{what}: names joint {_brief(n)} twice')
+            raise InputError(f'{what}: names joint {brief(n)} twice')
     values = np.array(msg.position, float)
     if not (np.isfinite(values).all() and (np.abs(values) <= limit).all()):
         raise InputError(f'{what}: joint values must be finite and within {limit:g}')
@@ -149,7 +146,7 @@ def candidate(msg, what='candidate', hand=None):
 
     hand : HandModel or None; when given, the preshape may only name its joints.
     """
-    where = f'{what} {_brief(msg.id)}' if msg.id else what
+    where = f'{what} {brief(msg.id)}' if msg.id else what
     if not msg.id:
         raise InputError(f'{what} has an empty id')
     check_name(msg.id, f'{what} id')
@@ -157,7 +154,7 @@ def candidate(msg, what='candidate', hand=None):
     check_name(msg.hand, f'{where}: hand')
     if msg.hand_pose.header.frame_id not in ('', 'object'):
         raise InputError(f'{where}: hand_pose must be in the object frame, not '
-                         f'{_brief(msg.hand_pose.header.frame_id)}')
+                         f'{brief(msg.hand_pose.header.frame_id)}')
     pose = _pose(msg.hand_pose, f'{where}: hand_pose', 'object')
     if np.linalg.norm(pose.position) > MAX_HAND_DISTANCE:
         raise InputError(f'{where}: hand_pose is more than {MAX_HAND_DISTANCE:g} m from the '
