@@ -319,10 +319,27 @@ def test_bad_requests_get_clear_answers_and_the_nodes_keep_serving(suite):
     assert rank(node, max_grasps=1).success  # still serving
 
 
+class _Timed(list):
+    """A list that notes when each item arrived (time.monotonic())."""
+
+    def __init__(self):
+        super().__init__()
+        self.times = []
+
+    def append(self, item):
+        self.times.append(time.monotonic())
+        super().append(item)
+
+
 def test_execute_feedback_tries_and_bag(suite):
     from graspq_core.bags import read_tries
-    feedback = []
-    result = _execute(suite, _top_down_goal(3, 3), feedback)
+    feedback, truths = _Timed(), _Timed()
+    truth_sub = suite['node'].create_subscription(PoseStamped, '/graspq/sim/object_pose_true',
+                                                  truths.append, 100)
+    try:
+        result = _execute(suite, _top_down_goal(3, 3), feedback)
+    finally:
+        suite['node'].destroy_subscription(truth_sub)
     assert result.success, result.message
     assert len(result.tries) == 3
     assert all(t.score.value in (1, 2) for t in result.tries)
@@ -332,11 +349,19 @@ def test_execute_feedback_tries_and_bag(suite):
         seq = [s for i, s in steps if i == t]
         assert seq[:2] == [ProtocolStep.INITIAL_POSE, ProtocolStep.ESTIMATE_POSE]
         assert seq == sorted(seq) and seq[-1] >= ProtocolStep.HOLD
-    # planned with the tracked (noisy) pose, not the true one
-    t0 = result.tries[0]
-    estimated, true = t0.estimated_object_pose.pose.position, t0.true_object_pose.pose.position
-    d = math.dist([estimated.x, estimated.y], [true.x, true.y])
-    assert 0.0 < d < 0.03
+    # planned with the tracked (noisy) pose, not the true one: compared with the ground truth
+    # published while the first try estimated the pose and checked the grasp (the object rests
+    # then; the record's true_object_pose is the object at the close, where the fingers may
+    # have pushed it 3 cm and more)
+    start, end = (next(t for f, t in zip(feedback, feedback.times)
+                       if f.try_index == 0 and f.step.value == step)
+                  for step in (ProtocolStep.ESTIMATE_POSE, ProtocolStep.APPROACH))
+    resting = [m.pose.position for m, t in zip(truths, truths.times) if start <= t <= end]
+    assert resting, 'no ground truth heard while the first try estimated the pose'
+    estimated = result.tries[0].estimated_object_pose.pose.position
+    d = min(math.dist([estimated.x, estimated.y], [p.x, p.y]) for p in resting)
+    # tracking noise 3 mm per axis: 1.5 cm in the plane is 5 sigma
+    assert 0.0 < d < 0.015, d
     # the post-closure model predicted every try that closed with contact
     assert len(result.predicted_success) == len(result.tries)
     for t, p in zip(result.tries, result.predicted_success):
