@@ -33,6 +33,10 @@ def kind_of(path):
         mode = os.lstat(path).st_mode
     except FileNotFoundError:
         return None
+    return _kind(mode)
+
+
+def _kind(mode):
     if stat.S_ISREG(mode):
         return 'a regular file'
     return next((name for test, name in _KINDS if test(mode)), 'not a regular file')
@@ -128,5 +132,4 @@ def check_input_file(path, what='file'):
     except OSError as exc:
         raise InputError(f'{os.fspath(path)}: cannot read {what} ({exc.strerror})') from None
     if not stat.S_ISREG(mode):
-        kind = next((name for test, name in _KINDS if test(mode)), 'not a regular file')
-        raise InputError(f'{os.fspath(path)} is {kind}, not a regular {what}')
+        raise InputError(f'{os.fspath(path)} is {_kind(mode)}, not a regular {what}')
